@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+
+namespace phenoarm::app {
+
+/// Command-line arguments of one subcommand: `--name value` options, `--flag` switches, and
+/// positional arguments, validated against the names the subcommand knows.
+class Args {
+ public:
+  /// Parses argv[first..argc). `valued` lists options that take a value, `switches` those
+  /// that do not. Unknown options and a missing value are errors that name the option.
+  static core::Result<Args> parse(int argc, char** argv, int first, const std::vector<std::string>& valued,
+                                  const std::vector<std::string>& switches);
+
+  std::optional<std::string> value(const std::string& name) const;
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  /// The option as an integer in [min, max]; `fallback` when absent.
+  core::Result<long long> integer(const std::string& name, long long fallback, long long min,
+                                  long long max) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+}  // namespace phenoarm::app

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// phenoarm-cli: the headless front end (no Qt Widgets, no VTK).
+#include <cstring>
+#include <iostream>
+
+#include "app/cli/commands.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: phenoarm-cli COMMAND [OPTIONS]\n"
+    "commands:\n"
+    "  simulate   write simulated scan sessions with ground truth\n"
+    "Run 'phenoarm-cli COMMAND --help' for the options of a command.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    std::cout << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  if (command == "--version") {
+    std::cout << "phenoarm " << PHENOARM_VERSION << "\n";
+    return 0;
+  }
+  if (command == "simulate") return phenoarm::app::runSimulateCommand(argc, argv);
+  std::cerr << "phenoarm-cli: unknown command '" << command << "'\n" << kUsage;
+  return 2;
+}

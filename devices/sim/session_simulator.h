@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "core/result.h"
+#include "core/types.h"
+#include "devices/sim/maize_plant.h"
+#include "devices/sim/scene.h"
+#include "devices/sim/tof_camera_sim.h"
+
+namespace phenoarm::devices::sim {
+
+/// The thesis's "dimension method" mounting of the ToF camera on the flange.
+core::Pose defaultFlangeTof();
+
+/// Where the simulated views look from: an arc around the plant at a distance and elevation.
+struct ViewArc {
+  double distance_m = 0.80;
+  /// Above the horizontal. With the SR4000's 34.6 degree vertical field of view at 0.8 m this
+  /// and the look-at height frame the soil at the stem base up to about 0.5 m above it.
+  double elevation_deg = 15.0;
+  std::vector<double> azimuths_deg{-35.0, 0.0, 35.0};  ///< right, middle, left, seen from the arm
+  double look_at_height_m = 0.27;  ///< above the soil surface
+};
+
+/// Everything one simulated session is made from.
+struct SimulatedSessionParams {
+  MaizePlantParams plant;
+  SceneParams scene;
+  TofCameraParams camera;
+  ViewArc views;
+  std::string plant_id;  ///< empty: "SIM-<seed>"
+};
+
+/// Camera poses T_base_tof on the arc, looking at the plant, image x horizontal.
+std::vector<core::Pose> planViewArc(const Eigen::Vector3d& target_base, const ViewArc& arc);
+
+/// Generates a plant from `seed`, renders every view and writes a complete session
+/// (views, truth with label images, session.json last). Returns the session folder, a new
+/// folder under `out_root`. Same params and seed give the same bytes, apart from the
+/// creation time and id, which are taken from `created_utc` (ISO 8601).
+core::Result<std::filesystem::path> simulateSession(const SimulatedSessionParams& params,
+                                                    std::uint64_t seed,
+                                                    const std::filesystem::path& out_root,
+                                                    const std::string& created_utc,
+                                                    core::Progress& progress);
+
+}  // namespace phenoarm::devices::sim

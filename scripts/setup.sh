@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages phenoarm needs, skipping those already present.
+# Idempotent: a second run installs nothing and exits quickly.
+set -euo pipefail
+
+packages=(
+  # build
+  cmake g++ ninja-build pkg-config
+  # libraries (see docs/ and ../shared/docs/qt6-vtk-pcl-on-debian12.md)
+  qt6-base-dev libqt6opengl6-dev libvtk9-dev libpcl-dev libopencv-dev
+  libeigen3-dev libboost-dev nlohmann-json3-dev libgtest-dev
+  # headless GUI runs and screenshots
+  xvfb xauth libgl1-mesa-dri xdotool imagemagick
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "setup: installing ${#missing[@]} missing packages: ${missing[*]}"
+sudo_cmd=()
+[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

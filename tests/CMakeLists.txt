@@ -1,0 +1,29 @@
+# One test executable per top-level module; files mirror the source tree.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the read-only shared data lives (../shared beside the checkout); tests skip without it.
+get_filename_component(PHENOARM_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
+
+function(phenoarm_test_suite name dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main phenoarm_warnings)
+  target_compile_definitions(${name} PRIVATE PHENOARM_SHARED_DIR="${PHENOARM_SHARED_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+phenoarm_test_suite(test_core core phenoarm_core)
+phenoarm_test_suite(test_devices devices phenoarm_devices phenoarm_core)
+if(PHENOARM_BUILD_GUI)
+  phenoarm_test_suite(test_ui ui phenoarm_ui)
+  if(TARGET test_ui)
+    # QSignalSpy and QTest drive the real widgets under Xvfb.
+    find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+    target_link_libraries(test_ui PRIVATE Qt6::Test)
+    vtk_module_autoinit(TARGETS test_ui MODULES ${VTK_LIBRARIES})
+  endif()
+endif()
