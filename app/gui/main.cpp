@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// phenoarm: the workstation GUI. `phenoarm [SESSION_DIR...]` opens the first session and
+// lists all of them in the Sessions dock.
+#include <cstdio>
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QPixmap>
+#include <QStringList>
+#include <QTimer>
+
+#include "ui/main_window.h"
+#include "ui/vtk_view.h"
+
+namespace {
+
+// Qt aborts without a usable display; say what to do before it gets that far.
+bool displayAvailable() {
+  const QByteArray platform = qgetenv("QT_QPA_PLATFORM");
+  if (!platform.isEmpty() && !platform.startsWith("xcb"))
+    return true;  // the user chose; Qt reports
+  return !qEnvironmentVariableIsEmpty("DISPLAY");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  phenoarm::ui::VtkView::setDefaultSurfaceFormat();
+  if (!displayAvailable()) {
+    std::fprintf(
+        stderr,
+        "phenoarm: no X display (DISPLAY is not set). Run it in a desktop session, over "
+        "ssh -X, or headless with: xvfb-run -a -s \"-screen 0 1280x1024x24\" phenoarm ...\n");
+    return 2;
+  }
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("phenoarm"));
+  QApplication::setApplicationVersion(QStringLiteral(PHENOARM_VERSION));
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      QStringLiteral("Maize phenotyping workstation: view recorded scan sessions."));
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument(QStringLiteral("SESSION_DIR"),
+                               QStringLiteral("Session folders; the first is opened."),
+                               QStringLiteral("[SESSION_DIR...]"));
+  const QCommandLineOption screenshot(
+      QStringLiteral("screenshot"),
+      QStringLiteral("Save the window to FILE (PNG) after the first rendered frame, then exit."),
+      QStringLiteral("FILE"));
+  parser.addOption(screenshot);
+  const QCommandLineOption colour(
+      QStringLiteral("colour"),
+      QStringLiteral("Colour points by MODE: height (default), view or truth."),
+      QStringLiteral("MODE"), QStringLiteral("height"));
+  parser.addOption(colour);
+  parser.process(app);
+  const QStringList sessions = parser.positionalArguments();
+
+  phenoarm::ui::MainWindow window;
+  window.show();
+  if (!sessions.isEmpty()) {
+    window.setSessionList(sessions);
+    // A failure is already in the status bar and the log; without a session nothing to shoot.
+    if (!window.openSession(sessions.first()) && parser.isSet(screenshot)) return 1;
+  }
+  const QString mode = parser.value(colour);
+  using phenoarm::ui::ColourMode;
+  if (mode == QLatin1String("view")) {
+    window.setColourMode(ColourMode::View);
+  } else if (mode == QLatin1String("truth")) {
+    if (!window.setColourMode(ColourMode::TruthLabel))
+      std::fprintf(stderr, "phenoarm: this session has no truth labels\n");
+  } else if (mode != QLatin1String("height")) {
+    std::fprintf(stderr, "phenoarm: unknown --colour %s; use view, height or truth\n",
+                 qPrintable(mode));
+    return 2;
+  }
+  if (parser.isSet(screenshot)) {
+    const QString path = parser.value(screenshot);
+    // Grab outside paintGL, once the first frame is on screen.
+    QObject::connect(
+        window.view(), &phenoarm::ui::VtkView::frameRendered, &app,
+        [&window, path] {
+          QTimer::singleShot(100, &window, [&window, path] {
+            const bool saved = window.grab().save(path, "PNG");
+            if (!saved)
+              std::fprintf(stderr, "phenoarm: cannot write the screenshot %s\n", qPrintable(path));
+            QApplication::exit(saved ? 0 : 1);
+          });
+        },
+        Qt::SingleShotConnection);
+  }
+  return QApplication::exec();
+}

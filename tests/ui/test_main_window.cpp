@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ui/main_window.h"
+
+#include <fstream>
+#include <string>
+
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTest>
+
+#include <gtest/gtest.h>
+#include <vtkRenderer.h>
+
+#include "core/progress.h"
+#include "devices/sim/session_simulator.h"
+#include "gui_test_support.h"
+#include "ui/session_scene.h"
+
+namespace phenoarm::ui {
+namespace {
+
+QString qpath(const std::filesystem::path& p) {
+  return QString::fromStdString(p.string());
+}
+
+class MainWindowTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!test::haveDisplay()) GTEST_SKIP() << "no X display; run under xvfb-run -a";
+    test::guiApp();
+  }
+
+  // Shows the window and returns a frame rendered after the latest change.
+  static QImage renderedFrame(MainWindow& window) {
+    if (!window.isVisible()) {
+      window.show();
+      EXPECT_TRUE(QTest::qWaitForWindowExposed(&window));
+    }
+    QSignalSpy spy(window.view(), &VtkView::frameRendered);
+    window.view()->update();
+    EXPECT_TRUE(spy.wait(20000)) << "no frame rendered within 20 s";
+    EXPECT_TRUE(window.view()->glError().isEmpty()) << window.view()->glError().toStdString();
+    return window.view()->grabFrame();
+  }
+
+  static QColor background(MainWindow& window) {
+    const double* bg = window.view()->renderer()->GetBackground();
+    return QColor::fromRgbF(bg[0], bg[1], bg[2]);
+  }
+
+  test::TempDir tmp_;
+};
+
+TEST_F(MainWindowTest, ShowsSimulatedPlantInEveryColourMode) {
+  devices::sim::SimulatedSessionParams params;
+  core::NullProgress progress;
+  const auto dir =
+      devices::sim::simulateSession(params, 42, tmp_.path(), "2026-12-14T10:00:00Z", progress);
+  ASSERT_TRUE(dir) << dir.error().message;
+
+  MainWindow window;
+  EXPECT_EQ(window.windowTitle(), QStringLiteral("phenoarm"));
+  ASSERT_TRUE(window.openSession(qpath(*dir))) << window.lastError().toStdString();
+  ASSERT_NE(window.scene(), nullptr);
+  const std::size_t views = window.scene()->cloud().T_base_tof.size();
+  EXPECT_EQ(views, params.views.azimuths_deg.size());
+  // The plant id of an unnamed simulated plant is "SIM-<seed>".
+  EXPECT_TRUE(window.summary().contains(QStringLiteral("SIM-42")))
+      << window.summary().toStdString();
+  EXPECT_TRUE(window.summary().contains(QStringLiteral("%1 views").arg(views)))
+      << window.summary().toStdString();
+  EXPECT_GT(window.scene()->pointCount(), 1000u);
+  ASSERT_TRUE(window.colourModeAvailable(ColourMode::TruthLabel)) << window.scene()->cloud().note;
+
+  {
+    ASSERT_TRUE(window.setColourMode(ColourMode::View));
+    const QImage frame = renderedFrame(window);
+    // The views overlap on the plant and table, but each covers its own part of the wall.
+    EXPECT_GT(test::foregroundFraction(frame, background(window)), 0.01);
+    for (std::size_t i = 0; i < views; ++i) {
+      const Rgb c = paletteColour(i);
+      EXPECT_GT(test::countColour(frame, c[0], c[1], c[2]), 200) << "view " << i << " not visible";
+    }
+  }
+  {
+    ASSERT_TRUE(window.setColourMode(ColourMode::Height));
+    const QImage frame = renderedFrame(window);
+    EXPECT_GT(test::foregroundFraction(frame, background(window)), 0.01);
+    // A colour map over a scene tens of centimetres tall gives many distinct shades.
+    EXPECT_GE(test::distinctColours(frame).size(), 30u);
+  }
+  {
+    ASSERT_TRUE(window.setColourMode(ColourMode::TruthLabel));
+    const QImage frame = renderedFrame(window);
+    EXPECT_GT(test::foregroundFraction(frame, background(window)), 0.01);
+    const Rgb grey = labelColour(core::kLabelBackground);
+    const Rgb stem = labelColour(core::kLabelStem);
+    const Rgb leaf1 = labelColour(core::leafLabel(1));
+    EXPECT_GT(test::countColour(frame, grey[0], grey[1], grey[2]), 200);
+    EXPECT_GT(test::countColour(frame, stem[0], stem[1], stem[2]), 20);
+    EXPECT_GT(test::countColour(frame, leaf1[0], leaf1[1], leaf1[2]), 20);
+    // Background, stem, and at least two leaves, plus the window background.
+    EXPECT_GE(test::distinctColours(frame).size(), 5u);
+  }
+}
+
+TEST_F(MainWindowTest, LoadsNoQt5Library) {
+  MainWindow window;
+  const auto dir = test::writeSphereSession(tmp_.path(), 1);
+  ASSERT_FALSE(dir.empty());
+  ASSERT_TRUE(window.openSession(qpath(dir))) << window.lastError().toStdString();
+  renderedFrame(window);  // everything a render loads is mapped by now
+
+  std::ifstream maps("/proc/self/maps");
+  ASSERT_TRUE(maps) << "cannot read /proc/self/maps";
+  bool qt6 = false;
+  std::string line;
+  while (std::getline(maps, line)) {
+    EXPECT_EQ(line.find("libQt5"), std::string::npos) << line;
+    qt6 = qt6 || line.find("libQt6Core") != std::string::npos;
+  }
+  EXPECT_TRUE(qt6) << "the check found no Qt6 either, so it would not see Qt5";
+}
+
+TEST_F(MainWindowTest, SphereSessionShowsEachViewAndNoTruthMode) {
+  const auto dir = test::writeSphereSession(tmp_.path(), 3);
+  ASSERT_FALSE(dir.empty());
+  MainWindow window;
+  ASSERT_TRUE(window.openSession(qpath(dir))) << window.lastError().toStdString();
+  // Each 80 x 60 view holds the pixels within 0.1 m of the axis at 3 mm pitch: about
+  // pi * (0.1 / 0.003)^2 = 3491 points, give or take the rim (2 pi 33 = 209 pixels); 3 views.
+  EXPECT_NEAR(static_cast<double>(window.scene()->pointCount()), 3 * 3491.0, 3 * 209.0);
+  EXPECT_TRUE(window.summary().contains(QStringLiteral("SPHERE")));
+  EXPECT_TRUE(window.summary().contains(QStringLiteral("3 views")));
+
+  EXPECT_EQ(window.colourMode(), ColourMode::Height);  // the documented default
+  EXPECT_FALSE(window.colourModeAvailable(ColourMode::TruthLabel));
+  EXPECT_FALSE(window.setColourMode(ColourMode::TruthLabel));
+  EXPECT_EQ(window.colourMode(), ColourMode::Height);
+  ASSERT_TRUE(window.setColourMode(ColourMode::View));
+
+  const QImage frame = renderedFrame(window);
+  EXPECT_GT(test::foregroundFraction(frame, background(window)), 0.01);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Rgb c = paletteColour(i);
+    EXPECT_GT(test::countColour(frame, c[0], c[1], c[2]), 200)
+        << "sphere of view " << i << " not visible";
+  }
+}
+
+TEST_F(MainWindowTest, NonexistentSessionFailsWithMessage) {
+  MainWindow window;
+  window.show();
+  const auto missing = tmp_.path() / "no_such_session";
+  EXPECT_FALSE(window.openSession(qpath(missing)));
+  EXPECT_TRUE(window.lastError().contains(QStringLiteral("no_such_session")))
+      << window.lastError().toStdString();
+  EXPECT_EQ(window.statusBar()->currentMessage(), window.lastError());
+  EXPECT_EQ(window.scene(), nullptr);
+}
+
+TEST_F(MainWindowTest, MalformedSessionFailsAndKeepsTheSessionShown) {
+  const auto good = test::writeSphereSession(tmp_.path(), 1);
+  ASSERT_FALSE(good.empty());
+  const auto bad = tmp_.path() / "bad_session";
+  std::filesystem::create_directories(bad);
+  std::ofstream(bad / "session.json") << "{\"schema\": \"phenoarm.session/1\", \"views\": [";
+
+  MainWindow window;
+  ASSERT_TRUE(window.openSession(qpath(good))) << window.lastError().toStdString();
+  const QString summary = window.summary();
+  EXPECT_FALSE(window.openSession(qpath(bad)));
+  EXPECT_TRUE(window.lastError().contains(QStringLiteral("session.json")))
+      << window.lastError().toStdString();
+  EXPECT_EQ(window.statusBar()->currentMessage(), window.lastError());
+  EXPECT_EQ(window.summary(), summary);
+  EXPECT_GT(test::foregroundFraction(renderedFrame(window), background(window)), 0.01);
+}
+
+TEST_F(MainWindowTest, MissingViewFileFailsNamingIt) {
+  const auto dir = test::writeSphereSession(tmp_.path(), 2);
+  ASSERT_FALSE(dir.empty());
+  std::filesystem::remove(dir / "views" / "view_01.pcd");
+  MainWindow window;
+  EXPECT_FALSE(window.openSession(qpath(dir)));
+  EXPECT_TRUE(window.lastError().contains(QStringLiteral("view_01.pcd")))
+      << window.lastError().toStdString();
+  EXPECT_EQ(window.scene(), nullptr);
+}
+
+}  // namespace
+}  // namespace phenoarm::ui

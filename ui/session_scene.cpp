@@ -1,0 +1,180 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ui/session_scene.h"
+
+#include <algorithm>
+
+#include <Eigen/Geometry>
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+
+namespace phenoarm::ui {
+namespace {
+
+vtkSmartPointer<vtkUnsignedCharArray> makeColourArray(std::size_t n) {
+  auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colours->SetName("colours");
+  colours->SetNumberOfComponents(3);
+  colours->SetNumberOfTuples(static_cast<vtkIdType>(n));
+  return colours;
+}
+
+vtkSmartPointer<vtkActor> makeActor(vtkPolyData* data) {
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(data);
+  mapper->SetColorModeToDirectScalars();
+  mapper->ScalarVisibilityOn();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->LightingOff();
+  return actor;
+}
+
+vtkSmartPointer<vtkPolyData> makeCameraAxes(const std::vector<core::Pose>& T_base_tof,
+                                            double length) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  auto colours = makeColourArray(T_base_tof.size() * 6);
+  vtkIdType id = 0;
+  for (const core::Pose& T : T_base_tof) {
+    const Eigen::Vector3d origin = T.translation();
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d tip = origin + length * T.linear().col(axis);
+      points->InsertNextPoint(origin.data());
+      points->InsertNextPoint(tip.data());
+      constexpr unsigned char kOn = 230, kOff = 30;
+      const unsigned char rgb[3] = {axis == 0 ? kOn : kOff, axis == 1 ? kOn : kOff,
+                                    axis == 2 ? kOn : kOff};
+      colours->SetTypedTuple(id, rgb);
+      colours->SetTypedTuple(id + 1, rgb);
+      const vtkIdType ends[2] = {id, id + 1};
+      lines->InsertNextCell(2, ends);
+      id += 2;
+    }
+  }
+  auto data = vtkSmartPointer<vtkPolyData>::New();
+  data->SetPoints(points);
+  data->SetLines(lines);
+  data->GetPointData()->SetScalars(colours);
+  return data;
+}
+
+// The box holding the central `fraction` of `points` along each axis; empty without points.
+Eigen::AlignedBox3d percentileBox(std::vector<Eigen::Vector3d> points, double fraction) {
+  Eigen::AlignedBox3d box;
+  if (points.empty()) return box;
+  const std::size_t n = points.size();
+  const auto lo = static_cast<std::size_t>(0.5 * (1.0 - fraction) * static_cast<double>(n - 1));
+  const std::size_t hi = n - 1 - lo;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto by_axis = [axis](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return a[axis] < b[axis];
+    };
+    std::nth_element(points.begin(), points.begin() + static_cast<std::ptrdiff_t>(lo), points.end(),
+                     by_axis);
+    box.min()[axis] = points[lo][axis];
+    std::nth_element(points.begin(), points.begin() + static_cast<std::ptrdiff_t>(hi), points.end(),
+                     by_axis);
+    box.max()[axis] = points[hi][axis];
+  }
+  return box;
+}
+
+}  // namespace
+
+SessionScene::SessionScene(SceneCloud cloud) : cloud_(std::move(cloud)) {
+  const std::size_t n = cloud_.points_base.size();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(n));
+  vtkNew<vtkCellArray> vertices;
+  vertices->AllocateExact(static_cast<vtkIdType>(n), static_cast<vtkIdType>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto id = static_cast<vtkIdType>(i);
+    points->SetPoint(id, cloud_.points_base[i].data());
+    vertices->InsertNextCell(1, &id);
+  }
+  colours_ = makeColourArray(n);
+  points_ = vtkSmartPointer<vtkPolyData>::New();
+  points_->SetPoints(points);
+  points_->SetVerts(vertices);
+  points_->GetPointData()->SetScalars(colours_);
+  points_actor_ = makeActor(points_);
+  points_actor_->GetProperty()->SetPointSize(kPointSizePx);
+  cameras_actor_ = makeActor(makeCameraAxes(cloud_.T_base_tof, kCameraAxisLengthM));
+  cameras_actor_->GetProperty()->SetLineWidth(2.0f);
+  setColourMode(ColourMode::View);
+}
+
+SessionScene::~SessionScene() = default;
+
+void SessionScene::addTo(vtkRenderer* renderer) {
+  renderer->AddActor(points_actor_);
+  renderer->AddActor(cameras_actor_);
+}
+
+void SessionScene::removeFrom(vtkRenderer* renderer) {
+  renderer->RemoveActor(points_actor_);
+  renderer->RemoveActor(cameras_actor_);
+}
+
+void SessionScene::aimCamera(vtkRenderer* renderer) const {
+  // Frame what lies inside the workspace crop box (the plant and its pot), not the wall and
+  // table around it; without a box, or with nothing in it, frame everything. Percentile
+  // bounds, so the few mixed pixels flying between plant and wall do not shrink the plant.
+  const core::Workspace& ws = cloud_.workspace;
+  const bool has_crop = (ws.crop_max_base - ws.crop_min_base).minCoeff() > 0.0;
+  const Eigen::AlignedBox3d crop(ws.crop_min_base, ws.crop_max_base);
+  std::vector<Eigen::Vector3d> framed;
+  for (const auto& p : cloud_.points_base) {
+    if (has_crop && crop.contains(p.cast<double>())) framed.push_back(p.cast<double>());
+  }
+  if (framed.empty()) {
+    for (const auto& p : cloud_.points_base) framed.push_back(p.cast<double>());
+  }
+  const Eigen::AlignedBox3d box = percentileBox(framed, kFramedFraction);
+  const Eigen::Vector3d focal =
+      box.isEmpty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(box.center());
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero();
+  for (const auto& T : cloud_.T_base_tof) eye += T.translation();
+  if (!cloud_.T_base_tof.empty()) eye /= static_cast<double>(cloud_.T_base_tof.size());
+  // No cameras, or cameras all around the plant: look from the arm's side (-x), a little above.
+  if ((eye - focal).norm() < 1e-3) eye = focal + Eigen::Vector3d(-1.0, 0.0, 0.4);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetFocalPoint(focal.data());
+  camera->SetPosition(eye.data());
+  camera->SetViewUp(0.0, 0.0, 1.0);
+  // A little higher and to the side than the cameras were, so the first view shows depth.
+  camera->Elevation(kExtraElevationDeg);
+  camera->Azimuth(kExtraAzimuthDeg);
+  camera->OrthogonalizeViewUp();
+  if (box.isEmpty()) {
+    renderer->ResetCamera();
+  } else {
+    double bounds[6] = {box.min().x(), box.max().x(), box.min().y(),
+                        box.max().y(), box.min().z(), box.max().z()};
+    renderer->ResetCamera(bounds);
+    camera->Zoom(kFramingZoom);
+  }
+  // Fitting to the box alone would clip the points outside it (wall, table edges).
+  renderer->ResetCameraClippingRange();
+}
+
+void SessionScene::setColourMode(ColourMode mode) {
+  mode_ = mode;
+  const std::vector<Rgb> colours = colourPoints(cloud_, mode);
+  for (std::size_t i = 0; i < colours.size(); ++i) {
+    colours_->SetTypedTuple(static_cast<vtkIdType>(i), colours[i].data());
+  }
+  colours_->Modified();
+}
+
+}  // namespace phenoarm::ui
