@@ -3,6 +3,8 @@
 #include <ctime>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "devices/sim/session_simulator.h"
@@ -17,18 +19,23 @@ constexpr const char* kUsage =
     "  --seed S    seed of the first plant; plant i uses S + i (default 1)\n"
     "  --stage V   growth stage of every plant (default: drawn per plant from V2..V5)\n";
 
-/// Prints per-stage progress on one line of the terminal.
+/// Prints per-stage progress on one line of the terminal; silent when stderr is not one.
 class ConsoleProgress final : public core::Progress {
  public:
   explicit ConsoleProgress(std::string prefix) : prefix_(std::move(prefix)) {}
   void report(double fraction, std::string_view stage) override {
-    std::cerr << "\r" << prefix_ << " " << static_cast<int>(fraction * 100) << "% " << stage << "        "
+    if (!interactive_) return;
+    std::cerr << "\r" << prefix_ << " " << static_cast<int>(fraction * 100) << "% " << stage << "\033[K"
               << std::flush;
+  }
+  void finish() const {
+    if (interactive_) std::cerr << "\r\033[K" << std::flush;
   }
   bool cancelled() const override { return false; }
 
  private:
   std::string prefix_;
+  bool interactive_ = ::isatty(STDERR_FILENO) != 0;
 };
 
 std::string nowUtc() {
@@ -80,7 +87,7 @@ int runSimulateCommand(int argc, char** argv) {
     params.plant.stage = fixed_stage.value_or(static_cast<devices::sim::GrowthStage>(2 + plant_seed % 4));
     ConsoleProgress progress("plant " + std::to_string(i + 1) + "/" + std::to_string(*count));
     auto dir = devices::sim::simulateSession(params, plant_seed, *out, created, progress);
-    std::cerr << "\r";
+    progress.finish();
     if (dir) {
       std::cout << dir->string() << "\n";
     } else {
