@@ -1,7 +1,6 @@
 # Composition roots.
-add_executable(phenoarm-cli ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
-file(GLOB cli_commands CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/command_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/args.cpp)
-target_sources(phenoarm-cli PRIVATE ${cli_commands})
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(phenoarm-cli ${cli_sources})
 target_link_libraries(phenoarm-cli PRIVATE phenoarm_devices phenoarm_core phenoarm_warnings)
 
 if(PHENOARM_BUILD_GUI)

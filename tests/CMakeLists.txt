@@ -16,7 +16,8 @@ function(phenoarm_test_suite name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-phenoarm_test_suite(test_core core phenoarm_core)
+# The core's filtering tests measure against simulated sessions, hence the simulator.
+phenoarm_test_suite(test_core core phenoarm_devices phenoarm_core)
 phenoarm_test_suite(test_devices devices phenoarm_devices phenoarm_core)
 if(PHENOARM_BUILD_GUI)
   phenoarm_test_suite(test_ui ui phenoarm_ui)
@@ -27,3 +28,7 @@ if(PHENOARM_BUILD_GUI)
     vtk_module_autoinit(TARGETS test_ui MODULES ${VTK_LIBRARIES})
   endif()
 endif()
+
+# The command line, end to end (simulate, process, export, evaluate, bad input).
+add_test(NAME CliEndToEnd COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_end_to_end.sh $<TARGET_FILE:phenoarm-cli>)
+set_tests_properties(CliEndToEnd PROPERTIES TIMEOUT 300)

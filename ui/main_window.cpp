@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ui/main_window.h"
 
+#include <algorithm>
+
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
@@ -13,6 +15,7 @@
 #include <QListWidget>
 #include <QLocale>
 #include <QMenuBar>
+#include <QProgressBar>
 #include <QSignalBlocker>
 #include <QStandardItemModel>
 #include <QStatusBar>
@@ -21,7 +24,11 @@
 #include <vtkRenderer.h>
 
 #include "core/session.h"
+#include "ui/results_scene.h"
+#include "ui/session_processor.h"
+#include "ui/session_results.h"
 #include "ui/session_scene.h"
+#include "ui/trait_panel.h"
 #include "ui/vtk_view.h"
 
 namespace phenoarm::ui {
@@ -31,23 +38,34 @@ struct ModeEntry {
   ColourMode mode;
   const char* label;
 };
+// In ColourMode's order: the combo box and the action group are indexed by the mode.
 constexpr ModeEntry kModes[] = {
     {ColourMode::View, "Colour by view"},
     {ColourMode::Height, "Colour by height"},
     {ColourMode::TruthLabel, "Colour by truth label"},
+    {ColourMode::Segmented, "Colour by segmentation"},
 };
 
 int indexOf(ColourMode mode) {
   return static_cast<int>(mode);
 }
 
+constexpr int kProgressSteps = 1000;
+// Wide enough for the leaf table's seven columns at their content width.
+constexpr int kTraitDockWidthPx = 600;
+
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), processor_(std::make_unique<SessionProcessor>()) {
   setWindowTitle(QStringLiteral("phenoarm"));
   view_ = new VtkView(this);
   setCentralWidget(view_);
   summary_label_ = new QLabel(tr("No session open"), this);
+  progress_bar_ = new QProgressBar(this);
+  progress_bar_->setRange(0, kProgressSteps);
+  progress_bar_->setMaximumWidth(200);
+  progress_bar_->hide();
+  statusBar()->addPermanentWidget(progress_bar_);
   statusBar()->addPermanentWidget(summary_label_);
 
   sessions_list_ = new QListWidget(this);
@@ -59,13 +77,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(sessions_list_, &QListWidget::currentItemChanged, this, [this](QListWidgetItem* item) {
     if (item) openSession(item->data(Qt::UserRole).toString());
   });
+  buildTraitDock();
+
+  connect(processor_.get(), &SessionProcessor::progressed, this, &MainWindow::onProcessingProgress);
+  connect(processor_.get(), &SessionProcessor::succeeded, this,
+          [this](const QString& dir) { onProcessingEnded(dir, QString()); });
+  connect(processor_.get(), &SessionProcessor::failed, this, &MainWindow::onProcessingEnded);
 
   buildMenusAndToolbar();
   syncColourControls();
-  resize(1100, 750);
+  syncProcessAction();
+  resize(1280, 800);
+  resizeDocks({traits_dock_}, {kTraitDockWidthPx}, Qt::Horizontal);
 }
 
 MainWindow::~MainWindow() {
+  // Stop the worker first: its last signals must not reach a half-destroyed window.
+  processor_.reset();
   // The view's GL context must be current while the actors free their buffers.
   if (scene_) {
     view_->makeCurrent();
@@ -73,6 +101,15 @@ MainWindow::~MainWindow() {
     scene_.reset();
     view_->doneCurrent();
   }
+}
+
+void MainWindow::buildTraitDock() {
+  trait_panel_ = new TraitPanel(this);
+  traits_dock_ = new QDockWidget(tr("Traits"), this);
+  traits_dock_->setObjectName(QStringLiteral("traits_dock"));
+  traits_dock_->setWidget(trait_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, traits_dock_);
+  connect(trait_panel_, &TraitPanel::leafSelected, this, &MainWindow::highlightLeaf);
 }
 
 void MainWindow::buildMenusAndToolbar() {
@@ -99,12 +136,22 @@ void MainWindow::buildMenusAndToolbar() {
   QAction* reset = view_menu->addAction(tr("&Reset view"), this, &MainWindow::resetView);
   reset->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
   view_menu->addAction(sessions_dock_->toggleViewAction());
+  view_menu->addAction(traits_dock_->toggleViewAction());
+
+  QMenu* process_menu = menuBar()->addMenu(tr("&Process"));
+  process_action_ = process_menu->addAction(tr("&Process 3D data"), this, &MainWindow::processSession);
+  process_action_->setObjectName(QStringLiteral("process_3d"));
+  process_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_P));
+  process_action_->setStatusTip(
+      tr("Segment the session's merged cloud and measure its traits; rewrites results/ (raw data is kept)."));
 
   QToolBar* bar = addToolBar(tr("View"));
   bar->setObjectName(QStringLiteral("view_toolbar"));
   bar->addAction(open);
   bar->addWidget(colour_combo_);
   bar->addAction(reset);
+  bar->addSeparator();
+  bar->addAction(process_action_);
 }
 
 void MainWindow::chooseSession() {
@@ -135,18 +182,59 @@ bool MainWindow::openSession(const QString& dir) {
   scene_ = std::move(scene);
   view_->doneCurrent();
   scene_->addTo(view_->renderer());
+  session_dir_ = dir;
   plant_id_ = QString::fromStdString(loaded->manifest.plant.id);
   last_error_.clear();
+  const QString results_problem = loadResults();
 
-  if (!colourModeAvailable(mode_)) mode_ = ColourMode::Height;
+  // A processed session opens on its results; otherwise the raw mode chosen last, if any.
+  if (colourModeAvailable(ColourMode::Segmented)) {
+    mode_ = ColourMode::Segmented;
+  } else if (!colourModeAvailable(mode_) || mode_ == ColourMode::Segmented) {
+    mode_ = ColourMode::Height;
+  }
   scene_->setColourMode(mode_);
   syncColourControls();
+  syncProcessAction();
   summary_label_->setText(summary());
-  const QString note = QString::fromStdString(scene_->cloud().note);
-  statusBar()->showMessage(note.isEmpty() ? tr("Opened %1").arg(dir) : note);
+  if (!results_problem.isEmpty()) {
+    showError(results_problem);
+  } else {
+    const QString note = QString::fromStdString(scene_->cloud().note);
+    statusBar()->showMessage(note.isEmpty() ? tr("Opened %1").arg(dir) : note);
+  }
   resetView();
   emit sessionOpened(dir);
   return true;
+}
+
+QString MainWindow::loadResults() {
+  QString problem;
+  std::unique_ptr<ResultsScene> results_scene;
+  auto results = loadSessionResults(std::filesystem::path(session_dir_.toStdString()));
+  if (!results) {
+    problem = tr("Could not read the results of %1: %2")
+                  .arg(session_dir_, QString::fromStdString(results.error().message));
+    segmented_note_ = problem;
+    trait_panel_->showMessage(problem);
+  } else if (!results->has_value()) {
+    segmented_note_ = tr("Not processed yet: use Process 3D data.");
+    trait_panel_->showMessage(segmented_note_);
+  } else {
+    const SessionResults& shown = **results;
+    trait_panel_->setTraits(shown.traits);
+    if (shown.hasSegmented()) {
+      results_scene = std::make_unique<ResultsScene>(shown.segmented, shown.traits.traits);
+      segmented_note_.clear();
+    } else {
+      segmented_note_ = QString::fromStdString(shown.segmented_note);
+      problem = segmented_note_;
+    }
+  }
+  view_->makeCurrent();
+  scene_->setResults(std::move(results_scene));
+  view_->doneCurrent();
+  return problem;
 }
 
 void MainWindow::setSessionList(const QStringList& dirs) {
@@ -163,7 +251,14 @@ void MainWindow::setSessionList(const QStringList& dirs) {
 }
 
 bool MainWindow::colourModeAvailable(ColourMode mode) const {
-  return mode != ColourMode::TruthLabel || (scene_ && scene_->cloud().hasTruthLabels());
+  switch (mode) {
+    case ColourMode::TruthLabel:
+      return scene_ && scene_->cloud().hasTruthLabels();
+    case ColourMode::Segmented:
+      return scene_ && scene_->results() != nullptr;
+    default:
+      return true;
+  }
 }
 
 bool MainWindow::setColourMode(ColourMode mode) {
@@ -178,6 +273,55 @@ bool MainWindow::setColourMode(ColourMode mode) {
   return true;
 }
 
+bool MainWindow::processing() const {
+  return processor_->busy();
+}
+
+void MainWindow::processSession() {
+  if (session_dir_.isEmpty() || !processor_->start(session_dir_)) return;
+  progress_bar_->setValue(0);
+  progress_bar_->show();
+  statusBar()->showMessage(tr("Processing %1...").arg(session_dir_));
+  syncProcessAction();
+}
+
+void MainWindow::onProcessingProgress(const QString& dir, double fraction, const QString& stage) {
+  progress_bar_->setValue(static_cast<int>(fraction * kProgressSteps));
+  statusBar()->showMessage(tr("Processing %1: %2").arg(QFileInfo(dir).fileName(), stage));
+}
+
+void MainWindow::onProcessingEnded(const QString& dir, const QString& error) {
+  progress_bar_->hide();
+  syncProcessAction();
+  if (!error.isEmpty()) {
+    showError(tr("Processing %1 failed: %2").arg(dir, error));
+  } else if (dir == session_dir_ && scene_) {
+    const int highlighted = trait_panel_->selectedLeaf();
+    const QString problem = loadResults();
+    if (colourModeAvailable(ColourMode::Segmented)) setColourMode(ColourMode::Segmented);
+    syncColourControls();
+    if (highlighted > 0) trait_panel_->selectLeaf(highlighted);
+    view_->update();
+    if (!problem.isEmpty()) {
+      showError(problem);
+    } else {
+      last_error_.clear();
+      statusBar()->showMessage(tr("Processed %1").arg(dir));
+    }
+  } else {
+    statusBar()->showMessage(tr("Processed %1").arg(dir));
+  }
+  emit processingFinished(dir, error);
+}
+
+void MainWindow::highlightLeaf(int leaf_index) {
+  if (!scene_) return;
+  scene_->setHighlightedLeaf(leaf_index);
+  // Highlighting is drawn on the segmented cloud, so a selection brings it up.
+  if (leaf_index > 0 && mode_ != ColourMode::Segmented) setColourMode(ColourMode::Segmented);
+  view_->update();
+}
+
 QString MainWindow::summary() const {
   if (!scene_) return tr("No session open");
   return tr("Plant %1 | %2 views | %3 points")
@@ -188,7 +332,7 @@ QString MainWindow::summary() const {
 
 void MainWindow::resetView() {
   if (scene_) {
-    scene_->aimCamera(view_->renderer());
+    scene_->aimCamera(view_->renderer(), static_cast<double>(view_->width()) / std::max(1, view_->height()));
     view_->update();
   } else {
     view_->resetCamera();
@@ -196,19 +340,29 @@ void MainWindow::resetView() {
 }
 
 void MainWindow::syncColourControls() {
-  const bool truth = colourModeAvailable(ColourMode::TruthLabel);
-  const QString why = scene_ ? QString::fromStdString(scene_->cloud().note) : tr("No session open");
+  const QString no_session = tr("No session open");
+  const QString truth_note = scene_ ? QString::fromStdString(scene_->cloud().note) : no_session;
+  const QString segmented_note = scene_ ? segmented_note_ : no_session;
   const QSignalBlocker block(colour_combo_);
-  if (auto* model = qobject_cast<QStandardItemModel*>(colour_combo_->model())) {
-    QStandardItem* item = model->item(indexOf(ColourMode::TruthLabel));
-    item->setEnabled(truth);
-    item->setToolTip(truth ? QString() : why);
+  const QList<QAction*> actions = colour_actions_->actions();
+  auto* model = qobject_cast<QStandardItemModel*>(colour_combo_->model());
+  for (const auto& [mode, why] : {std::pair{ColourMode::TruthLabel, truth_note},
+                                  std::pair{ColourMode::Segmented, segmented_note}}) {
+    const bool available = colourModeAvailable(mode);
+    if (model) {
+      QStandardItem* item = model->item(indexOf(mode));
+      item->setEnabled(available);
+      item->setToolTip(available ? QString() : why);
+    }
+    actions[indexOf(mode)]->setEnabled(available);
+    actions[indexOf(mode)]->setToolTip(available ? QString() : why);
   }
   colour_combo_->setCurrentIndex(indexOf(mode_));
-  const QList<QAction*> actions = colour_actions_->actions();
-  actions[indexOf(ColourMode::TruthLabel)]->setEnabled(truth);
-  actions[indexOf(ColourMode::TruthLabel)]->setToolTip(truth ? QString() : why);
   actions[indexOf(mode_)]->setChecked(true);
+}
+
+void MainWindow::syncProcessAction() {
+  process_action_->setEnabled(!session_dir_.isEmpty() && !processor_->busy());
 }
 
 void MainWindow::showError(const QString& message) {

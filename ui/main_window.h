@@ -15,72 +15,110 @@ class QComboBox;
 class QDockWidget;
 class QLabel;
 class QListWidget;
+class QProgressBar;
 
 namespace phenoarm::ui {
 
+class SessionProcessor;
 class SessionScene;
+class TraitPanel;
 class VtkView;
 
-/// The workstation's main window: a 3D view of one session, a colour-mode switch and a
-/// list of sessions to switch between. It only assembles and wires; loading is core's,
-/// drawing is SessionScene's. GUI thread only.
+/// The workstation's main window: a 3D view of one session, a colour-mode switch, a trait
+/// table beside the view, a list of sessions to switch between, and the "Process 3D data"
+/// action that runs the pipeline on a worker thread. It only assembles and wires: loading
+/// and processing are core's, drawing is SessionScene's, the table is TraitPanel's. GUI
+/// thread only.
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  /// Cancels a processing run in progress and waits for it to stop.
   ~MainWindow() override;
 
-  /// Loads the session folder `dir` and shows it. On failure the scene shown so far stays,
-  /// the error (core's message, naming the file and problem) goes to the status bar and
-  /// the log, lastError() returns it, and the result is false. No dialog is shown.
+  /// Loads the session folder `dir` and shows it, with its results when it was processed
+  /// (then in Segmented mode). If the session cannot be loaded, the scene shown so far
+  /// stays, the error (core's message, naming the file and problem) goes to the status bar
+  /// and the log, lastError() returns it, and the result is false. If only its results are
+  /// unreadable (e.g. a corrupt results/traits.json), the raw views are shown, the result is
+  /// true, and the error is reported the same way. No dialog is shown.
   bool openSession(const QString& dir);
 
   /// Lists `dirs` in the Sessions dock with the first selected, without opening it; choosing
   /// another entry opens that one. Paths are not checked here.
   void setSessionList(const QStringList& dirs);
 
-  /// Colours the points by `mode` (Height until changed). TruthLabel is refused (returns
-  /// false) when the session has no truth labels; the mode then stays as it was.
+  /// Colours the points by `mode`. TruthLabel is refused (returns false) when the session
+  /// has no truth labels, Segmented when it has no segmented cloud; the mode then stays.
   bool setColourMode(ColourMode mode);
-  /// The colour mode in force.
+  /// The colour mode in force: Segmented for a processed session, otherwise Height until
+  /// changed.
   ColourMode colourMode() const { return mode_; }
-  /// Whether `mode` can be chosen for the session shown (all but TruthLabel always can).
+  /// Whether `mode` can be chosen for the session shown (View and Height always can).
   bool colourModeAvailable(ColourMode mode) const;
 
-  /// The last error shown by openSession(); empty after a success.
+  /// The last error shown (opening, reading results, processing); empty after a clean open.
   QString lastError() const { return last_error_; }
   /// The status-bar summary: plant id, view count, point count.
   QString summary() const;
+  /// The folder of the session shown, empty before one was opened.
+  QString sessionDir() const { return session_dir_; }
+  /// Whether a processing run is in progress.
+  bool processing() const;
+
   /// The 3D view.
   VtkView* view() const { return view_; }
+  /// The trait table.
+  TraitPanel* traitPanel() const { return trait_panel_; }
+  /// The "Process 3D data" action (toolbar and Process menu).
+  QAction* processAction() const { return process_action_; }
   /// The scene shown, or nullptr before a session was opened.
   const SessionScene* scene() const { return scene_.get(); }
 
  signals:
   /// A session was loaded and is now shown.
   void sessionOpened(const QString& dir);
+  /// A processing run of `dir` ended; on success its results are shown if it is the session
+  /// shown. `error` is empty on success.
+  void processingFinished(const QString& dir, const QString& error);
 
  public slots:
   /// Asks for a session folder and opens it.
   void chooseSession();
   /// Looks at the scene from the recording cameras' side and fits it into the view.
   void resetView();
+  /// Runs the pipeline on the session shown, on the worker thread; when it ends the results
+  /// are reloaded into the view and the table. Does nothing while a run is busy.
+  void processSession();
 
  private:
   void buildMenusAndToolbar();
+  void buildTraitDock();
   void syncColourControls();
+  void syncProcessAction();
+  QString loadResults();
+  void onProcessingProgress(const QString& dir, double fraction, const QString& stage);
+  void onProcessingEnded(const QString& dir, const QString& error);
+  void highlightLeaf(int leaf_index);
   void showError(const QString& message);
 
   VtkView* view_ = nullptr;
   QComboBox* colour_combo_ = nullptr;
   QActionGroup* colour_actions_ = nullptr;
+  QAction* process_action_ = nullptr;
   QLabel* summary_label_ = nullptr;
+  QProgressBar* progress_bar_ = nullptr;
   QDockWidget* sessions_dock_ = nullptr;
   QListWidget* sessions_list_ = nullptr;
+  QDockWidget* traits_dock_ = nullptr;
+  TraitPanel* trait_panel_ = nullptr;
+  std::unique_ptr<SessionProcessor> processor_;
   std::unique_ptr<SessionScene> scene_;
   ColourMode mode_ = ColourMode::Height;  ///< the most legible first view of a raw scan
+  QString session_dir_;
   QString plant_id_;
+  QString segmented_note_;  ///< why Segmented is unavailable
   QString last_error_;
 };
 

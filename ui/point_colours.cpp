@@ -27,6 +27,9 @@ constexpr std::array<Rgb, 5> kHeightStops{
 constexpr Rgb kBackgroundGrey{150, 150, 150};
 // Near-white: unlike any palette entry (one of which is brown) and bright against grey.
 constexpr Rgb kStemWhite{245, 245, 235};
+// Close to the 3D view's dark background, so dimmed organs recede without vanishing.
+constexpr Rgb kDimTarget{40, 42, 48};
+constexpr double kDimShare = 0.75;
 
 float percentile(std::vector<float> values, double q) {
   const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
@@ -74,6 +77,31 @@ Rgb labelColour(std::uint32_t label) {
   return kBackgroundGrey;
 }
 
+Rgb leafColour(int index) {
+  return labelColour(core::leafLabel(index));
+}
+
+Rgb dimmedColour(const Rgb& colour) {
+  Rgb out{};
+  for (int c = 0; c < 3; ++c) {
+    const double v = (1.0 - kDimShare) * colour[c] + kDimShare * kDimTarget[c];
+    out[c] = static_cast<std::uint8_t>(std::lround(v));
+  }
+  return out;
+}
+
+std::vector<Rgb> segmentedColours(const core::LabelledCloud& cloud, int highlighted_leaf) {
+  std::vector<Rgb> colours;
+  colours.reserve(cloud.size());
+  const bool dim = highlighted_leaf > 0;
+  const std::uint32_t kept = dim ? core::leafLabel(highlighted_leaf) : 0;
+  for (const core::LabelledPoint& p : cloud) {
+    const Rgb c = labelColour(p.label);
+    colours.push_back(dim && p.label != kept ? dimmedColour(c) : c);
+  }
+  return colours;
+}
+
 std::vector<Rgb> colourPoints(const SceneCloud& cloud, ColourMode mode) {
   const std::size_t n = cloud.points_base.size();
   std::vector<Rgb> colours(n, kBackgroundGrey);
@@ -91,6 +119,8 @@ std::vector<Rgb> colourPoints(const SceneCloud& cloud, ColourMode mode) {
     case ColourMode::TruthLabel:
       if (!cloud.hasTruthLabels()) break;
       for (std::size_t i = 0; i < n; ++i) colours[i] = labelColour(cloud.labels[i]);
+      break;
+    case ColourMode::Segmented:
       break;
   }
   return colours;

@@ -2,6 +2,7 @@
 #include "ui/session_scene.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/Geometry>
 
@@ -15,6 +16,8 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
+
+#include "core/units.h"
 
 namespace phenoarm::ui {
 namespace {
@@ -88,6 +91,29 @@ Eigen::AlignedBox3d percentileBox(std::vector<Eigen::Vector3d> points, double fr
   return box;
 }
 
+// Moves the camera along its view direction until every corner of `box` lies inside the
+// view frustum of `aspect` (width / height), with kSegmentedMargin to spare. The focal point
+// and direction stay. ResetCamera fits the box's bounding sphere instead, which leaves a
+// tall, narrow plant small in a wide view.
+void fitBox(vtkCamera* camera, const Eigen::AlignedBox3d& box, double aspect) {
+  Eigen::Vector3d focal, position, up;
+  camera->GetFocalPoint(focal.data());
+  camera->GetPosition(position.data());
+  camera->GetViewUp(up.data());
+  const Eigen::Vector3d back = (position - focal).normalized();  // towards the camera
+  const Eigen::Vector3d right = up.cross(back).normalized();
+  const double tan_v = std::tan(0.5 * camera->GetViewAngle() * core::kRadPerDeg);
+  const double tan_h = tan_v * (aspect > 0.0 ? aspect : 1.0);
+  double distance = 1e-3;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d v = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)) - focal;
+    const double z = v.dot(back);
+    distance = std::max({distance, z + std::abs(v.dot(right)) / tan_h, z + std::abs(v.dot(up)) / tan_v});
+  }
+  const Eigen::Vector3d eye = focal + SessionScene::kSegmentedMargin * distance * back;
+  camera->SetPosition(eye.data());
+}
+
 }  // namespace
 
 SessionScene::SessionScene(SceneCloud cloud) : cloud_(std::move(cloud)) {
@@ -119,28 +145,53 @@ SessionScene::~SessionScene() = default;
 void SessionScene::addTo(vtkRenderer* renderer) {
   renderer->AddActor(points_actor_);
   renderer->AddActor(cameras_actor_);
+  if (results_) results_->addTo(renderer);
+  renderer_ = renderer;
 }
 
 void SessionScene::removeFrom(vtkRenderer* renderer) {
   renderer->RemoveActor(points_actor_);
   renderer->RemoveActor(cameras_actor_);
+  if (results_) results_->removeFrom(renderer);
+  if (renderer == renderer_) renderer_ = nullptr;
 }
 
-void SessionScene::aimCamera(vtkRenderer* renderer) const {
+void SessionScene::setResults(std::unique_ptr<ResultsScene> results) {
+  if (results_ && renderer_) results_->removeFrom(renderer_);
+  results_ = std::move(results);
+  if (results_ && renderer_) results_->addTo(renderer_);
+  setColourMode(mode_);
+}
+
+void SessionScene::setHighlightedLeaf(int leaf_index) {
+  if (results_) results_->setHighlightedLeaf(leaf_index);
+}
+
+void SessionScene::aimCamera(vtkRenderer* renderer, double aspect) const {
+  const bool segmented = mode_ == ColourMode::Segmented && results_;
+  std::vector<Eigen::Vector3d> framed;
+  if (segmented) {
+    for (const core::LabelledPoint& p : results_->cloud()) {
+      if (p.label != core::kLabelBackground) framed.emplace_back(p.x, p.y, p.z);
+    }
+  }
   // Frame what lies inside the workspace crop box (the plant and its pot), not the wall and
   // table around it; without a box, or with nothing in it, frame everything. Percentile
   // bounds, so the few mixed pixels flying between plant and wall do not shrink the plant.
   const core::Workspace& ws = cloud_.workspace;
   const bool has_crop = (ws.crop_max_base - ws.crop_min_base).minCoeff() > 0.0;
   const Eigen::AlignedBox3d crop(ws.crop_min_base, ws.crop_max_base);
-  std::vector<Eigen::Vector3d> framed;
-  for (const auto& p : cloud_.points_base) {
-    if (has_crop && crop.contains(p.cast<double>())) framed.push_back(p.cast<double>());
+  if (framed.empty()) {
+    for (const auto& p : cloud_.points_base) {
+      if (has_crop && crop.contains(p.cast<double>())) framed.push_back(p.cast<double>());
+    }
   }
   if (framed.empty()) {
     for (const auto& p : cloud_.points_base) framed.push_back(p.cast<double>());
   }
-  const Eigen::AlignedBox3d box = percentileBox(framed, kFramedFraction);
+  const bool exact_fit = segmented && !framed.empty();
+  // The pipeline already removed outliers, so every organ point is framed.
+  const Eigen::AlignedBox3d box = percentileBox(framed, exact_fit ? 1.0 : kFramedFraction);
   const Eigen::Vector3d focal =
       box.isEmpty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(box.center());
   Eigen::Vector3d eye = Eigen::Vector3d::Zero();
@@ -153,11 +204,13 @@ void SessionScene::aimCamera(vtkRenderer* renderer) const {
   camera->SetPosition(eye.data());
   camera->SetViewUp(0.0, 0.0, 1.0);
   // A little higher and to the side than the cameras were, so the first view shows depth.
-  camera->Elevation(kExtraElevationDeg);
+  camera->Elevation(exact_fit ? kSegmentedElevationDeg : kExtraElevationDeg);
   camera->Azimuth(kExtraAzimuthDeg);
   camera->OrthogonalizeViewUp();
   if (box.isEmpty()) {
     renderer->ResetCamera();
+  } else if (exact_fit) {
+    fitBox(camera, box, aspect);
   } else {
     double bounds[6] = {box.min().x(), box.max().x(), box.min().y(),
                         box.max().y(), box.min().z(), box.max().z()};
@@ -170,6 +223,9 @@ void SessionScene::aimCamera(vtkRenderer* renderer) const {
 
 void SessionScene::setColourMode(ColourMode mode) {
   mode_ = mode;
+  const bool segmented = mode == ColourMode::Segmented && results_;
+  points_actor_->SetVisibility(!segmented);
+  if (results_) results_->setVisible(segmented);
   const std::vector<Rgb> colours = colourPoints(cloud_, mode);
   for (std::size_t i = 0; i < colours.size(); ++i) {
     colours_->SetTypedTuple(static_cast<vtkIdType>(i), colours[i].data());

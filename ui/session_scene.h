@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 
 #include <vtkSmartPointer.h>
 
 #include "ui/point_colours.h"
+#include "ui/results_scene.h"
 #include "ui/scene_cloud.h"
 
 class vtkActor;
@@ -15,8 +17,11 @@ class vtkUnsignedCharArray;
 
 namespace phenoarm::ui {
 
-/// The VTK actors that show one session: every view's points in the base frame, and a small
-/// axes triad (x red, y green, z blue) at each camera pose. GUI thread only.
+/// The VTK actors that show one session: every view's points in the base frame, a small
+/// axes triad (x red, y green, z blue) at each camera pose and, once the session was
+/// processed, its ResultsScene (shown instead of the raw points in Segmented mode).
+/// Replacing or destroying the results frees GL resources: do it while the view's context
+/// is current. GUI thread only.
 class SessionScene {
  public:
   /// Builds the actors from a scene cloud, coloured by view.
@@ -26,19 +31,32 @@ class SessionScene {
   SessionScene& operator=(const SessionScene&) = delete;
 
   /// Adds the actors to `renderer`; call removeFrom() with the same renderer before
-  /// destroying the scene or the renderer.
+  /// destroying the scene or the renderer. The scene remembers it for setResults().
   void addTo(vtkRenderer* renderer);
   /// Removes the actors from `renderer`.
   void removeFrom(vtkRenderer* renderer);
 
+  /// Replaces the processing results shown in Segmented mode (nullptr: none), adding them to
+  /// the renderer the scene was added to, if any.
+  void setResults(std::unique_ptr<ResultsScene> results);
+  /// The results shown in Segmented mode, or nullptr.
+  const ResultsScene* results() const { return results_.get(); }
+  /// Highlights one leaf of the results (see ResultsScene::setHighlightedLeaf); 0 for none.
+  void setHighlightedLeaf(int leaf_index);
+
   /// Recolours the points; TruthLabel without truth labels colours everything grey.
+  /// Segmented hides the raw points and shows the results (the raw points in grey when
+  /// there are none).
   void setColourMode(ColourMode mode);
   /// The mode last set (View after construction).
   ColourMode colourMode() const { return mode_; }
 
   /// Aims the renderer's camera at the points inside the workspace crop box (all points if
   /// none are) from the side the recording cameras looked from, base +z up, and fits them.
-  void aimCamera(vtkRenderer* renderer) const;
+  /// In Segmented mode it frames the plant's organ points (stem and leaves) instead, from
+  /// higher up so the leaves' spread shows, and fits them exactly into a view of `aspect`
+  /// (width / height).
+  void aimCamera(vtkRenderer* renderer, double aspect = 1.0) const;
 
   /// The points, camera poses and labels shown.
   const SceneCloud& cloud() const { return cloud_; }
@@ -56,6 +74,10 @@ class SessionScene {
   /// Zoom after fitting: vtkRenderer::ResetCamera fits the box's bounding sphere, which
   /// leaves a box-shaped plant small in the window.
   static constexpr double kFramingZoom = 1.4;
+  /// Segmented framing: how much higher than the cameras (degrees) and the margin around the
+  /// plant (a factor on the fitted camera distance).
+  static constexpr double kSegmentedElevationDeg = 30.0;
+  static constexpr double kSegmentedMargin = 1.06;
   /// Length of each camera-pose axis, metres.
   static constexpr double kCameraAxisLengthM = 0.05;
 
@@ -66,6 +88,8 @@ class SessionScene {
   vtkSmartPointer<vtkUnsignedCharArray> colours_;
   vtkSmartPointer<vtkActor> points_actor_;
   vtkSmartPointer<vtkActor> cameras_actor_;
+  std::unique_ptr<ResultsScene> results_;
+  vtkRenderer* renderer_ = nullptr;  ///< the renderer added to; not owned
 };
 
 }  // namespace phenoarm::ui

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <iostream>
 
 namespace phenoarm::app {
 
@@ -52,6 +53,25 @@ core::Result<long long> Args::integer(const std::string& name, long long fallbac
                                                               std::to_string(max) + ", got '" + *text + "'");
   }
   return v;
+}
+
+std::optional<Args> parseCommandArgs(int argc, char** argv, const char* command, const char* usage,
+                                     const std::vector<std::string>& valued,
+                                     const std::vector<std::string>& switches, int& exit_code) {
+  std::vector<std::string> with_help = switches;
+  with_help.push_back("help");
+  auto args = Args::parse(argc, argv, 2, valued, with_help);
+  if (!args) {
+    std::cerr << "phenoarm-cli " << command << ": " << args.error().message << "\n" << usage;
+    exit_code = 2;
+    return std::nullopt;
+  }
+  if (args->has("help")) {
+    std::cout << usage;
+    exit_code = 0;
+    return std::nullopt;
+  }
+  return std::move(*args);
 }
 
 }  // namespace phenoarm::app

@@ -32,4 +32,11 @@ class Args {
   std::vector<std::string> positional_;
 };
 
+/// Parses a subcommand's arguments (see Args::parse). On --help prints `usage` to stdout and
+/// sets `exit_code` to 0; on a bad argument prints the problem and `usage` to stderr and sets
+/// it to 2. Returns the arguments only when the command should run.
+std::optional<Args> parseCommandArgs(int argc, char** argv, const char* command, const char* usage,
+                                     const std::vector<std::string>& valued,
+                                     const std::vector<std::string>& switches, int& exit_code);
+
 }  // namespace phenoarm::app

@@ -50,15 +50,9 @@ std::string nowUtc() {
 }  // namespace
 
 int runSimulateCommand(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"out", "count", "seed", "stage", "created"}, {"help"});
-  if (!args) {
-    std::cerr << "phenoarm-cli simulate: " << args.error().message << "\n" << kUsage;
-    return 2;
-  }
-  if (args->has("help")) {
-    std::cout << kUsage;
-    return 0;
-  }
+  int exit_code = 0;
+  auto args = parseCommandArgs(argc, argv, "simulate", kUsage, {"out", "count", "seed", "stage", "created"}, {}, exit_code);
+  if (!args) return exit_code;
   auto out = args->value("out");
   auto count = args->integer("count", 3, 1, 100000);
   auto seed = args->integer("seed", 1, 0, (1LL << 62));

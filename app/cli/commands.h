@@ -6,4 +6,13 @@ namespace phenoarm::app {
 /// `phenoarm-cli simulate --count N --seed S --out DIR [--stage V2..V5]`; returns the exit code.
 int runSimulateCommand(int argc, char** argv);
 
+/// `phenoarm-cli process [--jobs J] [--method thesis|robust] SESSION_DIR...`.
+int runProcessCommand(int argc, char** argv);
+
+/// `phenoarm-cli export --csv OUT.csv SESSION_DIR...`.
+int runExportCommand(int argc, char** argv);
+
+/// `phenoarm-cli evaluate SESSION_DIR...`: accuracy against truth/.
+int runEvaluateCommand(int argc, char** argv);
+
 }  // namespace phenoarm::app

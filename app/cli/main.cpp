@@ -11,6 +11,9 @@ constexpr const char* kUsage =
     "usage: phenoarm-cli COMMAND [OPTIONS]\n"
     "commands:\n"
     "  simulate   write simulated scan sessions with ground truth\n"
+    "  process    run the 3D pipeline on sessions and write their results\n"
+    "  export     write the tidy trait table (CSV) of processed sessions\n"
+    "  evaluate   compare results with the truth of simulated sessions\n"
     "Run 'phenoarm-cli COMMAND --help' for the options of a command.\n";
 
 }  // namespace
@@ -26,6 +29,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (command == "simulate") return phenoarm::app::runSimulateCommand(argc, argv);
+  if (command == "process") return phenoarm::app::runProcessCommand(argc, argv);
+  if (command == "export") return phenoarm::app::runExportCommand(argc, argv);
+  if (command == "evaluate") return phenoarm::app::runEvaluateCommand(argc, argv);
   std::cerr << "phenoarm-cli: unknown command '" << command << "'\n" << kUsage;
   return 2;
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// phenoarm: the workstation GUI. `phenoarm [SESSION_DIR...]` opens the first session and
-// lists all of them in the Sessions dock.
+// phenoarm: the workstation GUI. `phenoarm [SESSION_DIR...]` opens the first session and,
+// when there are several, lists them in the Sessions dock; a processed session opens on its
+// segmentation and trait table.
 #include <cstdio>
 
 #include <QApplication>
@@ -10,6 +11,7 @@
 #include <QTimer>
 
 #include "ui/main_window.h"
+#include "ui/trait_panel.h"
 #include "ui/vtk_view.h"
 
 namespace {
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
 
   QCommandLineParser parser;
   parser.setApplicationDescription(
-      QStringLiteral("Maize phenotyping workstation: view recorded scan sessions."));
+      QStringLiteral("Maize phenotyping workstation: view and process recorded scan sessions."));
   parser.addHelpOption();
   parser.addVersionOption();
   parser.addPositionalArgument(QStringLiteral("SESSION_DIR"),
@@ -52,16 +54,23 @@ int main(int argc, char** argv) {
   parser.addOption(screenshot);
   const QCommandLineOption colour(
       QStringLiteral("colour"),
-      QStringLiteral("Colour points by MODE: height (default), view or truth."),
-      QStringLiteral("MODE"), QStringLiteral("height"));
+      QStringLiteral("Colour points by MODE: segmented (default for a processed session), "
+                     "height (default otherwise), view or truth."),
+      QStringLiteral("MODE"));
   parser.addOption(colour);
+  const QCommandLineOption leaf(
+      QStringLiteral("leaf"),
+      QStringLiteral("Select leaf N in the trait table, highlighting it in the 3D view."),
+      QStringLiteral("N"));
+  parser.addOption(leaf);
   parser.process(app);
   const QStringList sessions = parser.positionalArguments();
 
   phenoarm::ui::MainWindow window;
   window.show();
   if (!sessions.isEmpty()) {
-    window.setSessionList(sessions);
+    // One session needs no list to switch between; the dock stays in the View menu.
+    if (sessions.size() > 1) window.setSessionList(sessions);
     // A failure is already in the status bar and the log; without a session nothing to shoot.
     if (!window.openSession(sessions.first()) && parser.isSet(screenshot)) return 1;
   }
@@ -69,13 +78,27 @@ int main(int argc, char** argv) {
   using phenoarm::ui::ColourMode;
   if (mode == QLatin1String("view")) {
     window.setColourMode(ColourMode::View);
+  } else if (mode == QLatin1String("height")) {
+    window.setColourMode(ColourMode::Height);
   } else if (mode == QLatin1String("truth")) {
     if (!window.setColourMode(ColourMode::TruthLabel))
       std::fprintf(stderr, "phenoarm: this session has no truth labels\n");
-  } else if (mode != QLatin1String("height")) {
-    std::fprintf(stderr, "phenoarm: unknown --colour %s; use view, height or truth\n",
+  } else if (mode == QLatin1String("segmented")) {
+    if (!window.setColourMode(ColourMode::Segmented))
+      std::fprintf(stderr, "phenoarm: this session has no segmentation; process it first\n");
+  } else if (!mode.isEmpty()) {
+    std::fprintf(stderr, "phenoarm: unknown --colour %s; use segmented, view, height or truth\n",
                  qPrintable(mode));
     return 2;
+  }
+  if (parser.isSet(leaf)) {
+    bool number = false;
+    const int index = parser.value(leaf).toInt(&number);
+    if (!number || index < 1) {
+      std::fprintf(stderr, "phenoarm: --leaf wants a leaf number from 1\n");
+      return 2;
+    }
+    window.traitPanel()->selectLeaf(index);
   }
   if (parser.isSet(screenshot)) {
     const QString path = parser.value(screenshot);

@@ -16,7 +16,10 @@
 #include <unistd.h>
 
 #include "core/pcd_io.h"
+#include "core/pipeline.h"
+#include "core/progress.h"
 #include "core/session.h"
+#include "devices/sim/session_simulator.h"
 #include "tests/support/temp_dir.h"
 #include "ui/vtk_view.h"
 
@@ -99,6 +102,28 @@ inline std::filesystem::path writeSphereSession(const std::filesystem::path& roo
   }
   if (!core::writeSessionManifest(dir, manifest)) return {};
   return dir;
+}
+
+/// Simulates the default plant (V4, three views) of `seed` under `root` and, when `process`,
+/// runs the default pipeline on it (writing results/). Returns the session folder, or an
+/// empty path with the reason in `error`.
+inline std::filesystem::path simulatedSession(const std::filesystem::path& root, std::uint64_t seed, bool process,
+                                              std::string& error) {
+  core::NullProgress progress;
+  const auto dir =
+      devices::sim::simulateSession(devices::sim::SimulatedSessionParams{}, seed, root, "2026-12-14T10:00:00Z", progress);
+  if (!dir) {
+    error = dir.error().message;
+    return {};
+  }
+  if (process) {
+    const auto traits = core::processSession(*dir, core::PipelineParams{}, progress);
+    if (!traits) {
+      error = traits.error().message;
+      return {};
+    }
+  }
+  return *dir;
 }
 
 /// Fraction of pixels of `image` farther than `tolerance` (any channel) from `background`.

@@ -4,8 +4,12 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include <QAction>
 #include <QSignalSpy>
 #include <QStatusBar>
+#include <QTableView>
 #include <QTest>
 
 #include <gtest/gtest.h>
@@ -14,13 +18,73 @@
 #include "core/progress.h"
 #include "devices/sim/session_simulator.h"
 #include "gui_test_support.h"
+#include "ui/leaf_trait_model.h"
+#include "ui/plant_trait_model.h"
 #include "ui/session_scene.h"
+#include "ui/trait_panel.h"
 
 namespace phenoarm::ui {
 namespace {
 
 QString qpath(const std::filesystem::path& p) {
   return QString::fromStdString(p.string());
+}
+
+// The table's text as a number; NaN for the unmeasured dash.
+double cellNumber(const QAbstractItemModel& model, int row, int column) {
+  const QString text = model.data(model.index(row, column)).toString();
+  bool ok = false;
+  const double value = text.toDouble(&ok);
+  return ok ? value : std::nan("");
+}
+
+// Expects the cell to show `json` (a number or null) to one decimal.
+void expectCellShows(const QAbstractItemModel& model, int row, int column, const nlohmann::json& json,
+                     const std::string& what) {
+  const QString text = model.data(model.index(row, column)).toString();
+  if (json.is_null()) {
+    EXPECT_EQ(text, QStringLiteral("\u2014")) << what;
+  } else {
+    // One decimal is within 0.05 of the value written.
+    EXPECT_NEAR(cellNumber(model, row, column), json.get<double>(), 0.05 + 1e-9) << what << ": " << text.toStdString();
+  }
+}
+
+nlohmann::json readJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+// Checks the whole trait table against results/traits.json as written on disk.
+void expectTableMatchesTraitsJson(const TraitPanel& panel, const std::filesystem::path& session) {
+  const nlohmann::json doc = readJson(session / "results" / "traits.json");
+  ASSERT_FALSE(doc.is_discarded()) << "traits.json does not parse";
+  const auto& plant = doc.at("plant");
+  const PlantTraitModel& plant_model = *panel.plantModel();
+  ASSERT_EQ(plant_model.rowCount(), 1);
+  const char* plant_keys[] = {"leaf_count", "stem_height_mm", "plant_height_mm", "stem_diameter_mm"};
+  for (int c = 0; c < plant_model.columnCount(); ++c) {
+    const auto trait = PlantTraitModel::traitOf(c);
+    const char* key = plant_keys[static_cast<int>(trait)];
+    expectCellShows(plant_model, 0, c, plant.at(key), key);
+  }
+  const auto& leaves = doc.at("leaves");
+  const LeafTraitModel& leaf_model = *panel.leafModel();
+  ASSERT_EQ(static_cast<std::size_t>(leaf_model.rowCount()), leaves.size());
+  EXPECT_EQ(leaf_model.rowCount(), plant.at("leaf_count").get<int>());
+  const std::pair<int, const char*> columns[] = {{LeafTraitModel::Length, "length_mm"},
+                                                  {LeafTraitModel::Width, "width_mm"},
+                                                  {LeafTraitModel::Area, "area_mm2"},
+                                                  {LeafTraitModel::Inclination, "inclination_deg"},
+                                                  {LeafTraitModel::Azimuth, "azimuth_deg"},
+                                                  {LeafTraitModel::Points, "points"}};
+  for (int row = 0; row < leaf_model.rowCount(); ++row) {
+    const auto& leaf = leaves[static_cast<std::size_t>(row)];
+    EXPECT_EQ(leaf_model.leafIndexAt(row), leaf.at("index").get<int>());
+    for (const auto& [column, key] : columns) {
+      expectCellShows(leaf_model, row, column, leaf.at(key), "leaf " + std::to_string(row + 1) + " " + key);
+    }
+  }
 }
 
 class MainWindowTest : public ::testing::Test {
@@ -186,6 +250,135 @@ TEST_F(MainWindowTest, MissingViewFileFailsNamingIt) {
   EXPECT_TRUE(window.lastError().contains(QStringLiteral("view_01.pcd")))
       << window.lastError().toStdString();
   EXPECT_EQ(window.scene(), nullptr);
+}
+
+TEST_F(MainWindowTest, ProcessedSessionOpensSegmentedWithItsTraitTable) {
+  std::string error;
+  const auto dir = test::simulatedSession(tmp_.path(), 42, true, error);
+  ASSERT_FALSE(dir.empty()) << error;
+  MainWindow window;
+  ASSERT_TRUE(window.openSession(qpath(dir))) << window.lastError().toStdString();
+  EXPECT_TRUE(window.lastError().isEmpty()) << window.lastError().toStdString();
+  EXPECT_EQ(window.colourMode(), ColourMode::Segmented);  // the default for a processed session
+  ASSERT_NE(window.scene()->results(), nullptr);
+  expectTableMatchesTraitsJson(*window.traitPanel(), dir);
+  // A V4 plant has at least a few leaves; the check above would pass on an empty table too.
+  EXPECT_GE(window.traitPanel()->leafModel()->rowCount(), 3);
+  EXPECT_EQ(window.scene()->results()->skeletonCount(),
+            static_cast<std::size_t>(window.traitPanel()->leafModel()->rowCount()));
+
+  const QImage frame = renderedFrame(window);
+  EXPECT_GT(test::foregroundFraction(frame, background(window)), 0.01);
+  const Rgb stem = labelColour(core::kLabelStem);
+  const Rgb leaf1 = leafColour(1);
+  EXPECT_GT(test::countColour(frame, stem[0], stem[1], stem[2]), 20) << "stem not visible";
+  EXPECT_GT(test::countColour(frame, leaf1[0], leaf1[1], leaf1[2]), 20) << "leaf 1 not visible";
+  // The skeleton outlines are unlit pure white; no point colour is.
+  const long long outline = test::countColour(frame, 255, 255, 255);
+  EXPECT_GT(outline, 50) << "no skeleton outline drawn";
+
+  // The raw modes stay as they were, without the overlays.
+  ASSERT_TRUE(window.setColourMode(ColourMode::Height));
+  const QImage raw = renderedFrame(window);
+  EXPECT_LT(test::countColour(raw, 255, 255, 255), outline / 10);
+  EXPECT_GE(test::distinctColours(raw).size(), 30u);
+}
+
+TEST_F(MainWindowTest, SelectingALeafRowHighlightsThatLeaf) {
+  std::string error;
+  const auto dir = test::simulatedSession(tmp_.path(), 43, true, error);
+  ASSERT_FALSE(dir.empty()) << error;
+  MainWindow window;
+  ASSERT_TRUE(window.openSession(qpath(dir))) << window.lastError().toStdString();
+  ASSERT_GE(window.traitPanel()->leafModel()->rowCount(), 2);
+  const Rgb leaf1 = leafColour(1);
+  const Rgb leaf2 = leafColour(2);
+  const QImage before = renderedFrame(window);
+  const long long leaf1_before = test::countColour(before, leaf1[0], leaf1[1], leaf1[2]);
+  ASSERT_GT(leaf1_before, 20);
+
+  window.traitPanel()->leafView()->selectRow(window.traitPanel()->leafModel()->rowOfLeaf(2));
+  EXPECT_EQ(window.traitPanel()->selectedLeaf(), 2);
+  EXPECT_EQ(window.scene()->results()->highlightedLeaf(), 2);
+  const QImage after = renderedFrame(window);
+  // Leaf 2 keeps its colour; leaf 1 is drawn dimmed instead of in its own colour.
+  EXPECT_GT(test::countColour(after, leaf2[0], leaf2[1], leaf2[2]), 20);
+  EXPECT_LT(test::countColour(after, leaf1[0], leaf1[1], leaf1[2]), leaf1_before / 10);
+  const Rgb dim1 = dimmedColour(leaf1);
+  EXPECT_GT(test::countColour(after, dim1[0], dim1[1], dim1[2]), 20);
+
+  window.traitPanel()->selectLeaf(0);
+  EXPECT_EQ(window.scene()->results()->highlightedLeaf(), 0);
+}
+
+TEST_F(MainWindowTest, ProcessActionProcessesOnAWorkerAndFillsTheTable) {
+  std::string error;
+  const auto dir = test::simulatedSession(tmp_.path(), 44, false, error);
+  ASSERT_FALSE(dir.empty()) << error;
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(window.openSession(qpath(dir))) << window.lastError().toStdString();
+  EXPECT_EQ(window.colourMode(), ColourMode::Height);
+  EXPECT_FALSE(window.colourModeAvailable(ColourMode::Segmented));
+  EXPECT_EQ(window.traitPanel()->leafModel()->rowCount(), 0);
+  EXPECT_TRUE(window.traitPanel()->messageText().contains(QStringLiteral("Process 3D data")));
+  ASSERT_TRUE(window.processAction()->isEnabled());
+
+  QSignalSpy finished(&window, &MainWindow::processingFinished);
+  window.processAction()->trigger();
+  // trigger() returned with the run still going: the GUI thread is free meanwhile.
+  EXPECT_TRUE(window.processing());
+  EXPECT_FALSE(window.processAction()->isEnabled());
+  ASSERT_TRUE(finished.wait(60000)) << "processing did not finish within 60 s";
+  EXPECT_TRUE(finished.first().at(1).toString().isEmpty()) << finished.first().at(1).toString().toStdString();
+  EXPECT_TRUE(std::filesystem::exists(dir / "results" / "traits.json"));
+  EXPECT_FALSE(window.processing());
+  EXPECT_TRUE(window.processAction()->isEnabled());
+  EXPECT_EQ(window.colourMode(), ColourMode::Segmented);
+  EXPECT_GE(window.traitPanel()->leafModel()->rowCount(), 1);
+  expectTableMatchesTraitsJson(*window.traitPanel(), dir);
+  EXPECT_TRUE(window.statusBar()->currentMessage().startsWith(QStringLiteral("Processed")))
+      << window.statusBar()->currentMessage().toStdString();
+  const Rgb stem = labelColour(core::kLabelStem);
+  EXPECT_GT(test::countColour(renderedFrame(window), stem[0], stem[1], stem[2]), 20);
+}
+
+TEST_F(MainWindowTest, FailedProcessingReportsTheErrorAndKeepsTheView) {
+  std::string error;
+  const auto dir = test::simulatedSession(tmp_.path(), 45, false, error);
+  ASSERT_FALSE(dir.empty()) << error;
+  MainWindow window;
+  ASSERT_TRUE(window.openSession(qpath(dir))) << window.lastError().toStdString();
+  // The session breaks after it was opened: the pipeline cannot load it.
+  std::filesystem::remove(dir / "views" / "view_01.pcd");
+  QSignalSpy finished(&window, &MainWindow::processingFinished);
+  window.processSession();
+  ASSERT_TRUE(finished.wait(60000));
+  EXPECT_TRUE(window.lastError().contains(QStringLiteral("view_01.pcd"))) << window.lastError().toStdString();
+  EXPECT_EQ(window.statusBar()->currentMessage(), window.lastError());
+  EXPECT_EQ(window.colourMode(), ColourMode::Height);
+  EXPECT_GT(test::foregroundFraction(renderedFrame(window), background(window)), 0.01);
+}
+
+TEST_F(MainWindowTest, CorruptTraitsShowsAnErrorAndTheRawViews) {
+  std::string error;
+  const auto dir = test::simulatedSession(tmp_.path(), 46, true, error);
+  ASSERT_FALSE(dir.empty()) << error;
+  std::ofstream(dir / "results" / "traits.json", std::ios::trunc) << "{\"schema\": \"phenoarm.traits/1\", \"plant\": ";
+  MainWindow window;
+  EXPECT_TRUE(window.openSession(qpath(dir)));  // the raw session itself is fine
+  EXPECT_TRUE(window.lastError().contains(QStringLiteral("traits.json"))) << window.lastError().toStdString();
+  EXPECT_EQ(window.statusBar()->currentMessage(), window.lastError());
+  ASSERT_NE(window.scene(), nullptr);
+  EXPECT_EQ(window.scene()->results(), nullptr);
+  EXPECT_FALSE(window.colourModeAvailable(ColourMode::Segmented));
+  EXPECT_FALSE(window.setColourMode(ColourMode::Segmented));
+  EXPECT_EQ(window.colourMode(), ColourMode::Height);
+  EXPECT_EQ(window.traitPanel()->leafModel()->rowCount(), 0);
+  EXPECT_TRUE(window.traitPanel()->messageText().contains(QStringLiteral("traits.json")));
+  const QImage frame = renderedFrame(window);
+  EXPECT_GT(test::foregroundFraction(frame, background(window)), 0.01);
+  EXPECT_GE(test::distinctColours(frame).size(), 30u);  // the height colour map, as before
 }
 
 }  // namespace

@@ -112,5 +112,32 @@ TEST(ColourPoints, ByTruthLabelUsesEachPointsLabel) {
   EXPECT_EQ(colours[2], labelColour(core::kLabelBackground));
 }
 
+TEST(LeafColour, IsTheLabelColourOfTheLeaf) {
+  // The table's swatch and the 3D view use the same function, so this pins them together.
+  EXPECT_EQ(leafColour(1), labelColour(core::leafLabel(1)));
+  EXPECT_EQ(leafColour(4), paletteColour(3));
+}
+
+TEST(DimmedColour, ThreeQuartersOfTheWayToDarkGrey) {
+  // 0.25 * 255 + 0.75 * 40 = 93.75 -> 94; 0.25 * 0 + 0.75 * 42 = 31.5 -> 32 (half away from
+  // zero); 0.25 * 100 + 0.75 * 48 = 61.
+  EXPECT_EQ(dimmedColour(Rgb{255, 0, 100}), (Rgb{94, 32, 61}));
+}
+
+TEST(SegmentedColours, LabelColoursAndDimmingAllButTheHighlightedLeaf) {
+  const core::LabelledCloud cloud{{0, 0, 0, core::kLabelStem},
+                                  {0, 0, 0, core::leafLabel(1)},
+                                  {0, 0, 0, core::leafLabel(2)},
+                                  {0, 0, 0, core::kLabelBackground}};
+  const auto plain = segmentedColours(cloud);
+  ASSERT_EQ(plain.size(), 4u);
+  for (std::size_t i = 0; i < cloud.size(); ++i) EXPECT_EQ(plain[i], labelColour(cloud[i].label)) << i;
+  const auto lit = segmentedColours(cloud, 2);
+  EXPECT_EQ(lit[0], dimmedColour(labelColour(core::kLabelStem)));
+  EXPECT_EQ(lit[1], dimmedColour(leafColour(1)));
+  EXPECT_EQ(lit[2], leafColour(2));
+  EXPECT_EQ(lit[3], dimmedColour(labelColour(core::kLabelBackground)));
+}
+
 }  // namespace
 }  // namespace phenoarm::ui

@@ -1,0 +1,311 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/plant_traits_measure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "core/types.h"
+
+namespace phenoarm::core {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+/// Width profile along the skeleton: in each slice, the extent of the points across the
+/// skeleton along their main lateral direction.
+struct WidthProfile {
+  double max_width = 0;
+  double area = 0;
+};
+
+WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::vector<Eigen::Vector3d>& skel,
+                          double length, double slice) {
+  const int bins = std::max(1, static_cast<int>(std::ceil(length / slice)));
+  std::vector<std::vector<Eigen::Vector3d>> offsets(bins);
+  for (const Eigen::Vector3d& p : pts) {
+    const SkeletonProjection pr = projectOntoSkeleton(skel, p);
+    const int b = std::clamp(static_cast<int>(pr.arc_m / slice), 0, bins - 1);
+    offsets[b].push_back(pr.offset);
+  }
+  WidthProfile prof;
+  std::vector<double> w(bins, 0.0);
+  for (int b = 0; b < bins; ++b) {
+    if (offsets[b].size() < 3) continue;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& o : offsets[b]) cov += o * o.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    const Eigen::Vector3d across = es.eigenvectors().col(2);
+    double lo = 0, hi = 0;
+    for (const auto& o : offsets[b]) {
+      lo = std::min(lo, o.dot(across));
+      hi = std::max(hi, o.dot(across));
+    }
+    w[b] = hi - lo;
+  }
+  // Widest slice after a 3-slice median, so one stray point does not set the width.
+  for (int b = 0; b < bins; ++b) {
+    double a = w[std::max(0, b - 1)], c = w[b], d = w[std::min(bins - 1, b + 1)];
+    const double m = std::max(std::min(a, c), std::min(std::max(a, c), d));
+    prof.max_width = std::max(prof.max_width, m);
+    const double seg = std::min(slice, length - b * slice);
+    prof.area += c * seg;
+  }
+  return prof;
+}
+
+std::optional<Eigen::Vector3d> surfaceNormal(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& at,
+                                             double radius) {
+  std::vector<Eigen::Vector3d> near;
+  for (const auto& p : pts) {
+    if ((p - at).norm() <= radius) near.push_back(p);
+  }
+  if (near.size() < 5) return std::nullopt;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : near) mean += p;
+  mean /= static_cast<double>(near.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : near) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  // A flat patch: the smallest spread must be clearly below the others.
+  if (es.eigenvalues()(0) > 0.5 * es.eigenvalues()(1)) return std::nullopt;
+  Eigen::Vector3d n = es.eigenvectors().col(0);
+  if (n.z() < 0) n = -n;
+  return n;
+}
+
+/// Geometric circle fit (Gauss-Newton from the algebraic fit) of points projected along the
+/// axis; returns the radius, or 0 when degenerate.
+double circleFitRadius(const std::vector<Eigen::Vector3d>& pts, const StemAxis& axis) {
+  if (pts.size() < 8) return 0;
+  const Eigen::Vector3d u = axis.direction.unitOrthogonal();
+  const Eigen::Vector3d v = axis.direction.cross(u);
+  std::vector<Eigen::Vector2d> q;
+  for (const auto& p : pts) q.emplace_back((p - axis.point_base).dot(u), (p - axis.point_base).dot(v));
+  Eigen::MatrixXd A(q.size(), 3);
+  Eigen::VectorXd b(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    A.row(static_cast<Eigen::Index>(k)) << q[k].x(), q[k].y(), 1.0;
+    b(static_cast<Eigen::Index>(k)) = q[k].squaredNorm();
+  }
+  const Eigen::Vector3d c = A.colPivHouseholderQr().solve(b);
+  Eigen::Vector2d centre(0.5 * c(0), 0.5 * c(1));
+  double r = std::sqrt(std::max(0.0, c(2) + centre.squaredNorm()));
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    for (const auto& p : q) {
+      const Eigen::Vector2d d = p - centre;
+      const double n = d.norm();
+      if (n < 1e-9) continue;
+      const Eigen::Vector3d J(-d.x() / n, -d.y() / n, -1.0);
+      const double res = n - r;
+      JtJ += J * J.transpose();
+      Jtr += J * res;
+    }
+    const Eigen::Vector3d step = JtJ.ldlt().solve(-Jtr);
+    centre += step.head<2>();
+    r += step(2);
+    if (step.norm() < 1e-7) break;
+  }
+  return r > 0 && r < 0.05 ? r : 0;
+}
+
+/// Angular pixel pitch of each view: median angle between the rays of horizontally adjacent
+/// pixels (pixel indices differing by one) that both returned a point.
+std::vector<double> pixelPitch(const MergedCloud& cloud, const std::vector<Eigen::Vector3d>& origins) {
+  std::vector<std::vector<double>> angles(origins.size());
+  std::map<std::pair<int, std::uint32_t>, std::size_t> at;
+  for (std::size_t i = 0; i < cloud.points_base.size(); ++i) at[{cloud.view_index[i], cloud.pixel_index[i]}] = i;
+  for (const auto& [key, i] : at) {
+    const auto next = at.find({key.first, key.second + 1});
+    if (next == at.end() || static_cast<std::size_t>(key.first) >= origins.size()) continue;
+    const Eigen::Vector3d o = origins[key.first];
+    const Eigen::Vector3d a = (cloud.points_base[i].cast<double>() - o).normalized();
+    const Eigen::Vector3d b = (cloud.points_base[next->second].cast<double>() - o).normalized();
+    angles[key.first].push_back(std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
+  }
+  std::vector<double> pitch;
+  for (auto& a : angles) pitch.push_back(median(a));
+  return pitch;
+}
+
+/// Silhouette diameter (see StemDiameterMethod::Silhouette) over the axial band [z0, z1].
+std::optional<double> silhouetteDiameter(const MergedCloud& cloud, const StemLeafSegmentation& seg,
+                                         const std::vector<Eigen::Vector3d>& origins, double z0, double z1,
+                                         float min_conf) {
+  if (cloud.pixel_index.size() != cloud.points_base.size() || !seg.stem) return std::nullopt;
+  const StemAxis& axis = *seg.stem;
+  const std::vector<double> pitch = pixelPitch(cloud, origins);
+  const bool has_conf = cloud.confidence.size() == cloud.points_base.size();
+  std::vector<double> per_view;
+  for (std::size_t v = 0; v < origins.size(); ++v) {
+    if (!(pitch[v] > 0)) continue;
+    const Eigen::Vector3d o = origins[v];
+    const double axis_range = (axis.pointAtHeight(0.5 * (z0 + z1)) - o).norm();
+    const double p = axis_range * pitch[v];
+    const double reach = axis.radius_m + 0.5 * p + 0.002;
+    std::map<int, double> rows;  // axial row -> summed pixel area
+    for (std::size_t i = 0; i < cloud.points_base.size(); ++i) {
+      if (cloud.view_index[i] != v) continue;
+      const Eigen::Vector3d q = cloud.points_base[i].cast<double>();
+      const double range = (q - o).norm();
+      const Eigen::Vector3d u = (q - o) / range;
+      // Closest approach of the pixel's ray to the axis line.
+      const Eigen::Vector3d w = o - axis.point_base;
+      const double b = u.dot(axis.direction), d = u.dot(w), e = axis.direction.dot(w);
+      const double denom = 1.0 - b * b;
+      if (denom < 1e-6) continue;
+      const double l = (b * e - d) / denom;
+      const double s = (e - b * d) / denom;
+      const Eigen::Vector3d on_ray = o + l * u, on_axis = axis.point_base + s * axis.direction;
+      if ((on_ray - on_axis).norm() > reach || on_axis.z() < z0 || on_axis.z() > z1) continue;
+      const bool trusted = !has_conf || cloud.confidence[i] >= min_conf;
+      // On the stem when trusted; a mixed pixel reads farther than the stem, never nearer.
+      const bool on_stem = trusted ? std::abs(range - l) <= axis.radius_m + 0.006 : range >= l - axis.radius_m - 0.006;
+      if (!on_stem) continue;
+      rows[static_cast<int>(std::floor(s / p))] += p * p;
+    }
+    if (rows.size() < 3) continue;
+    double area = 0;
+    for (const auto& [row, a] : rows) area += a;
+    per_view.push_back(area / (static_cast<double>(rows.size()) * p));
+  }
+  if (per_view.empty()) return std::nullopt;
+  return median(per_view);
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> viewOrigins(const SessionManifest& manifest) {
+  std::vector<Eigen::Vector3d> origins;
+  for (const ViewRecord& v : manifest.views) {
+    origins.push_back((v.T_base_flange * manifest.calibration.T_flange_tof).translation());
+  }
+  return origins;
+}
+
+PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentation& seg,
+                               const std::vector<Eigen::Vector3d>& view_origins_base, const TraitsParams& params) {
+  PlantTraits traits;
+  traits.soil_height_m = seg.soil_height_m;
+  traits.warnings = seg.warnings;
+  const std::vector<Eigen::Vector3f>& pts = cloud.points_base;
+  if (seg.labels.size() != pts.size()) {
+    traits.warnings.push_back("traits: the segmentation does not belong to this cloud; nothing measured");
+    return traits;
+  }
+  const bool has_conf = cloud.confidence.size() == pts.size();
+  const bool has_views = cloud.view_index.size() == pts.size() && !view_origins_base.empty();
+
+  RaySamples rays;
+  if (has_conf && has_views) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (cloud.confidence[i] >= params.min_confidence || !pts[i].allFinite()) continue;
+      if (cloud.view_index[i] >= view_origins_base.size()) continue;
+      rays.points_base.push_back(pts[i]);
+      rays.origins_base.push_back(view_origins_base[cloud.view_index[i]].cast<float>());
+      rays.view_index.push_back(cloud.view_index[i]);
+    }
+  }
+
+  double top = -1e9;
+  for (const SegmentedLeaf& leaf : seg.leaves) {
+    LeafTraits lt;
+    lt.index = leaf.index;
+    lt.points = leaf.points.size();
+    lt.whorl = leaf.whorl;
+    std::vector<Eigen::Vector3f> lp;
+    std::vector<Eigen::Vector3d> lpd;
+    for (std::size_t i : leaf.points) {
+      lp.push_back(pts[i]);
+      lpd.push_back(pts[i].cast<double>());
+      top = std::max(top, static_cast<double>(pts[i].z()));
+    }
+    LeafBaseHint hint;
+    if (leaf.whorl && seg.stem && seg.stem_top_z) {
+      hint.anchor_base = seg.stem->pointAtHeight(*seg.stem_top_z + params.whorl_base_above_collar_m);
+    } else {
+      hint.stem = seg.stem;
+    }
+    auto skel = fitLeafSkeleton(lp, hint, params.skeleton, rays.points_base.empty() ? nullptr : &rays);
+    if (!skel) {
+      traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no skeleton (" + skel.error().message +
+                                "); its length, width, area and angles are null");
+      lt.base_base = leaf.base_base;
+      traits.leaves.push_back(std::move(lt));
+      continue;
+    }
+    const std::vector<Eigen::Vector3d>& poly = skel->polyline_base;
+    lt.skeleton_base = poly;
+    lt.length_m = skel->length_m;
+    lt.base_base = poly.front();
+    lt.tip_base = poly.back();
+    lt.center_base = pointAtArc(poly, 0.5 * skel->length_m);
+    top = std::max(top, lt.tip_base.z());
+    const Eigen::Vector3d chord = lt.tip_base - lt.base_base;
+    lt.inclination_rad = std::atan2(chord.z(), chord.head<2>().norm());
+    lt.azimuth_rad = std::atan2(chord.y(), chord.x());
+    const WidthProfile prof = widthProfile(lpd, poly, skel->length_m, params.width_slice_m);
+    if (prof.max_width > 0) {
+      lt.width_m = prof.max_width;
+      lt.area_m2 = prof.area;
+    } else {
+      traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": too few points across the blade; width and area are null");
+    }
+    lt.center_normal_base = surfaceNormal(lpd, lt.center_base, params.normal_radius_m);
+    if (!lt.center_normal_base) {
+      traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no flat patch at the centre; normal is null");
+    }
+    traits.leaves.push_back(std::move(lt));
+  }
+  traits.leaf_count = static_cast<int>(traits.leaves.size());
+
+  const double soil = seg.soil_height_m;
+  for (std::size_t i : seg.stem_points) top = std::max(top, static_cast<double>(pts[i].z()));
+  if (top > soil) {
+    traits.plant_height_m = top - soil;
+  } else {
+    traits.warnings.push_back("plant height: no plant point above the soil; null");
+  }
+  if (!seg.stem || !seg.stem_top_z) {
+    traits.warnings.push_back("stem: not found; stem height and diameter are null");
+    return traits;
+  }
+  traits.stem_height_m = *seg.stem_top_z - soil;
+
+  // Diameter around mid-height, over the visible stem in that band.
+  const double h = *seg.stem_top_z - soil;
+  const double mid = soil + 0.5 * h;
+  double z0 = mid - 0.5 * params.diameter_band_fraction * h, z1 = mid + 0.5 * params.diameter_band_fraction * h;
+  std::vector<Eigen::Vector3d> band;
+  for (std::size_t i : seg.stem_points) {
+    if (pts[i].z() >= z0 && pts[i].z() <= z1) band.push_back(pts[i].cast<double>());
+  }
+  if (band.size() < 8) {
+    // The pot rim hides the lowest stem: widen to all of the stem below the top collar.
+    z0 = soil;
+    z1 = *seg.stem_top_z - 0.005;
+    band.clear();
+    for (std::size_t i : seg.stem_points) {
+      if (pts[i].z() <= z1) band.push_back(pts[i].cast<double>());
+    }
+  }
+  if (const double r = circleFitRadius(band, *seg.stem); r > 0) traits.stem_diameter_cylinder_m = 2 * r;
+  if (has_views) traits.stem_diameter_silhouette_m = silhouetteDiameter(cloud, seg, view_origins_base, z0, z1, params.min_confidence);
+  traits.stem_diameter_m = params.diameter_method == StemDiameterMethod::Silhouette ? traits.stem_diameter_silhouette_m
+                                                                                     : traits.stem_diameter_cylinder_m;
+  if (!traits.stem_diameter_m) {
+    traits.warnings.push_back("stem diameter: too few stem samples for the chosen method; null");
+  }
+  return traits;
+}
+
+}  // namespace phenoarm::core

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/leaf_skeleton.h"
+#include "core/plant_traits.h"
+#include "core/session.h"
+#include "core/stem_leaf_segmentation.h"
+#include "core/view_merge.h"
+
+namespace phenoarm::core {
+
+/// Which stem diameter becomes PlantTraits::stem_diameter_m (both are always reported).
+enum class StemDiameterMethod {
+  /// Circle fit to the stem points across the axis (the views together cover about half the
+  /// circumference), at mid-height between soil and top collar.
+  CylinderFit,
+  /// The stem-diameter seed paper's projected-silhouette width: in each view, the area of
+  /// the stem's pixels projected on the image plane over the stem's visible length; the
+  /// median over views. Needs the view origins; mixed edge pixels count (their lateral
+  /// position is right even when their range is not).
+  Silhouette,
+};
+
+/// Parameters of measurePlantTraits. Lengths in metres.
+struct TraitsParams {
+  LeafSkeletonParams skeleton;
+  StemDiameterMethod diameter_method = StemDiameterMethod::Silhouette;
+  /// Points below this confidence count as mixed pixels (rays for tip recovery, stem
+  /// silhouette), not as surface samples; as SegmentationParams::min_confidence.
+  float min_confidence = 0.5f;
+  /// Slices along the skeleton for the width profile (width = widest slice, area = integral).
+  double width_slice_m = 0.01;
+  /// Points within this distance of the leaf centre give its surface normal (local PCA).
+  double normal_radius_m = 0.015;
+  /// The stem diameter is measured over this fraction of the stem height around mid-height.
+  double diameter_band_fraction = 0.5;
+  /// The whorl leaf's base lies this far above the top collar on the axis (where it leaves
+  /// the sheath of the top collared leaf).
+  double whorl_base_above_collar_m = 0.002;
+};
+
+/// Camera centre of each view in the base frame (T_base_flange * T_flange_tof), in the
+/// order of the session's views, as MergedCloud::view_index counts them.
+std::vector<Eigen::Vector3d> viewOrigins(const SessionManifest& manifest);
+
+/// Measures the plant's traits from its segmentation: leaf count, per-leaf skeleton, length,
+/// width, area, angles, base, tip, centre and normal; stem height (soil to the top collar:
+/// the base of the highest collared leaf, not the whorl), plant height and stem diameter.
+///
+/// `cloud` is the cloud `segmentation` was made from (same points, same order);
+/// `view_origins_base` (see viewOrigins) enables tip recovery from mixed-pixel rays and the
+/// silhouette diameter, and may be empty. A trait that cannot be measured stays empty with
+/// the reason in `warnings`. Never fails; re-entrant.
+PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentation& segmentation,
+                               const std::vector<Eigen::Vector3d>& view_origins_base,
+                               const TraitsParams& params = {});
+
+}  // namespace phenoarm::core

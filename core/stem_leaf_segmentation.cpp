@@ -1,0 +1,465 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/stem_leaf_segmentation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include "core/euclidean_clusters.h"
+#include "core/geodesic_branches.h"
+#include "core/neighbour_grid.h"
+#include "core/types.h"
+
+namespace phenoarm::core {
+namespace {
+
+using Indices = std::vector<std::size_t>;
+
+constexpr double kPi = 3.14159265358979323846;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+void finishLabels(const std::vector<Eigen::Vector3f>& pts, const std::vector<char>& is_trusted,
+                  StemLeafSegmentation& out) {
+  out.labels.assign(pts.size(), kLabelBackground);
+  for (std::size_t i : out.stem_points) out.labels[i] = kLabelStem;
+  for (const SegmentedLeaf& leaf : out.leaves) {
+    for (std::size_t i : leaf.points) out.labels[i] = leafLabel(leaf.index);
+  }
+  // Untrusted points take the label of their nearest labelled trusted point within 1 cm.
+  std::vector<Eigen::Vector3f> lab_pts;
+  std::vector<std::uint32_t> lab;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (is_trusted[i] && out.labels[i] != kLabelBackground) {
+      lab_pts.push_back(pts[i]);
+      lab.push_back(out.labels[i]);
+    }
+  }
+  if (lab_pts.empty()) return;
+  constexpr float kReach = 0.01f;
+  const NeighbourGrid grid(lab_pts, kReach);
+  std::vector<int> nb;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (is_trusted[i] || !pts[i].allFinite() || pts[i].z() < out.soil_height_m) continue;
+    grid.radiusSearch(pts[i], kReach, nb);
+    float best = 1e9f;
+    for (int j : nb) {
+      const float d = (lab_pts[static_cast<std::size_t>(j)] - pts[i]).squaredNorm();
+      if (d < best) {
+        best = d;
+        out.labels[i] = lab[static_cast<std::size_t>(j)];
+      }
+    }
+  }
+}
+
+void orderLeaves(StemLeafSegmentation& out) {
+  std::stable_sort(out.leaves.begin(), out.leaves.end(), [](const SegmentedLeaf& a, const SegmentedLeaf& b) {
+    if (a.whorl != b.whorl) return b.whorl;
+    return a.base_base.z() < b.base_base.z();
+  });
+  for (std::size_t k = 0; k < out.leaves.size(); ++k) out.leaves[k].index = static_cast<int>(k) + 1;
+}
+
+void clusterAllAsLeaves(const std::vector<Eigen::Vector3f>& pts, const Indices& subset, const SegmentationParams& p,
+                        StemLeafSegmentation& out) {
+  for (Indices& cl : euclideanClusters(pts, subset, p.cluster_tolerance_m)) {
+    if (cl.size() < p.min_leaf_points) continue;
+    SegmentedLeaf leaf;
+    double best = 1e9;
+    for (std::size_t i : cl) {
+      const double d = out.stem ? out.stem->distance(pts[i].cast<double>()) : pts[i].z();
+      if (d < best) {
+        best = d;
+        leaf.base_base = pts[i].cast<double>();
+      }
+    }
+    leaf.points = std::move(cl);
+    out.leaves.push_back(std::move(leaf));
+  }
+}
+
+/// Thesis: densest column of the horizontal density histograms is the stem, from the soil to
+/// its highest point; Euclidean clusters of the rest are the leaves.
+void segmentThesis(const std::vector<Eigen::Vector3f>& pts, const Indices& trusted, const SegmentationParams& p,
+                   StemLeafSegmentation& out) {
+  const auto peak = [&](int axis) {
+    float lo = 1e9f, hi = -1e9f;
+    for (std::size_t i : trusted) {
+      lo = std::min(lo, pts[i][axis]);
+      hi = std::max(hi, pts[i][axis]);
+    }
+    const int bins = std::max(1, static_cast<int>((hi - lo) / p.thesis_bin_m) + 1);
+    std::vector<double> h(static_cast<std::size_t>(bins), 0.0);
+    for (std::size_t i : trusted) {
+      h[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>((pts[i][axis] - lo) / p.thesis_bin_m)))] += 1;
+    }
+    int best = 0;
+    double best_v = -1;
+    for (int b = 0; b < bins; ++b) {
+      const auto at = [&](int k) { return k >= 0 && k < bins ? h[static_cast<std::size_t>(k)] : 0.0; };
+      const double v = at(b) + 0.5 * (at(b - 1) + at(b + 1));
+      if (v > best_v) {
+        best_v = v;
+        best = b;
+      }
+    }
+    return lo + (best + 0.5) * p.thesis_bin_m;
+  };
+  const double x0 = peak(0), y0 = peak(1);
+  Indices rest;
+  for (std::size_t i : trusted) {
+    const bool in = std::abs(pts[i].x() - x0) <= p.thesis_stem_half_width_m &&
+                    std::abs(pts[i].y() - y0) <= p.thesis_stem_half_width_m;
+    (in ? out.stem_points : rest).push_back(i);
+  }
+  if (out.stem_points.size() < 3) {
+    out.warnings.push_back("thesis segmentation: no stem column found in the density histograms");
+    out.stem_points.clear();
+    clusterAllAsLeaves(pts, trusted, p, out);
+    return;
+  }
+  StemAxis axis;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  double top = -1e9;
+  for (std::size_t i : out.stem_points) {
+    c += pts[i].head<2>().cast<double>();
+    top = std::max(top, static_cast<double>(pts[i].z()));
+  }
+  c /= static_cast<double>(out.stem_points.size());
+  std::vector<double> r;
+  for (std::size_t i : out.stem_points) r.push_back((pts[i].head<2>().cast<double>() - c).norm());
+  axis.point_base = Eigen::Vector3d(c.x(), c.y(), out.soil_height_m);
+  axis.radius_m = std::max(p.trunk.min_radius_m, median(r));
+  out.stem = axis;
+  out.stem_top_z = top;
+  clusterAllAsLeaves(pts, rest, p, out);
+}
+
+/// Weight of height against distance from the trunk when choosing where a cluster touches
+/// it: part of the whorl leaf can hug the trunk all along its height, and rooting there
+/// would hide where the cluster branches.
+constexpr double kRootHeightWeight = 0.5;
+
+/// Per point of `cluster`: horizontal distance from the trunk plus kRootHeightWeight times
+/// the height above the cluster's lowest point; smallest at its lowest contact with the trunk.
+std::vector<double> contactScore(const std::vector<Eigen::Vector3f>& pts, const Indices& cluster, const StemTrunk& trunk) {
+  float zmin = 1e9f;
+  for (std::size_t i : cluster) zmin = std::min(zmin, pts[i].z());
+  std::vector<double> s;
+  s.reserve(cluster.size());
+  for (std::size_t i : cluster) s.push_back(trunk.distance(pts[i]) + kRootHeightWeight * (pts[i].z() - zmin));
+  return s;
+}
+
+std::size_t lowestContact(const std::vector<Eigen::Vector3f>& pts, const Indices& cluster, const StemTrunk& trunk) {
+  const std::vector<double> s = contactScore(pts, cluster, trunk);
+  return cluster[static_cast<std::size_t>(std::min_element(s.begin(), s.end()) - s.begin())];
+}
+
+/// A leaf cluster around the trunk, with where and how it leaves the stem.
+struct Candidate {
+  Indices points;
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  Eigen::Vector3d contact = Eigen::Vector3d::Zero();
+  double first_elevation = 0;  ///< of the skeleton's first 15 mm
+  double chord_elevation = 0;  ///< of the base-to-tip chord
+  double nearest = 0;          ///< smallest horizontal distance from the trace
+  double reach = 0;            ///< largest horizontal distance from the trace
+  bool steep = false;
+  bool whorl = false;
+};
+
+/// Joins the pieces of leaves that an occluder or a thin stretch cut apart: a group that is
+/// small or does not touch the trunk joins the group nearest to it when the gap is under
+/// fragment_gap_m and does not cross the trunk (two leaves on opposite sides of the stem
+/// stay apart); two groups that are both whole leaves never join. Closest gaps first.
+void mergeFragments(const std::vector<Eigen::Vector3f>& pts, const StemTrunk& trunk, const SegmentationParams& p,
+                    std::vector<Indices>& clusters) {
+  std::vector<Eigen::Vector3f> all;
+  std::vector<std::size_t> owner, point;
+  std::vector<std::size_t> size(clusters.size());
+  std::vector<double> nearest(clusters.size(), 1e9);
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    size[c] = clusters[c].size();
+    for (std::size_t i : clusters[c]) {
+      all.push_back(pts[i]);
+      owner.push_back(c);
+      point.push_back(i);
+      nearest[c] = std::min(nearest[c], trunk.distance(pts[i]));
+    }
+  }
+  const auto isFragment = [&](std::size_t g) {
+    return size[g] < p.fragment_max_points || nearest[g] > trunk.radius + p.max_attach_gap_m;
+  };
+  const auto azimuth = [&](std::size_t i) {
+    const Eigen::Vector2d d = pts[i].head<2>().cast<double>() - trunk.at(pts[i].z());
+    return std::atan2(d.y(), d.x());
+  };
+  // The smallest admissible gap between each pair of clusters, one of them a fragment.
+  std::map<std::pair<std::size_t, std::size_t>, double> gaps;
+  const auto gap = static_cast<float>(p.fragment_gap_m);
+  const NeighbourGrid grid(all, gap);
+  std::vector<int> nb;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (!isFragment(owner[k])) continue;
+    grid.radiusSearch(all[k], gap, nb);
+    for (int j : nb) {
+      const auto jj = static_cast<std::size_t>(j);
+      if (owner[jj] == owner[k]) continue;
+      const double turn = std::abs(std::remainder(azimuth(point[k]) - azimuth(point[jj]), 2 * kPi));
+      const bool far_out = trunk.distance(pts[point[k]]) > 0.03 && trunk.distance(pts[point[jj]]) > 0.03;
+      if (turn > 0.5 * kPi && !far_out) continue;
+      const auto key = std::minmax(owner[k], owner[jj]);
+      const double d = (all[jj] - all[k]).norm();
+      auto it = gaps.find(key);
+      if (it == gaps.end() || d < it->second) gaps[key] = d;
+    }
+  }
+  std::vector<std::tuple<double, std::size_t, std::size_t>> order;
+  for (const auto& [key, d] : gaps) order.emplace_back(d, key.first, key.second);
+  std::sort(order.begin(), order.end());
+  std::vector<std::size_t> group(clusters.size());
+  std::iota(group.begin(), group.end(), 0);
+  const auto find = [&](std::size_t c) {
+    while (group[c] != c) c = group[c] = group[group[c]];
+    return c;
+  };
+  for (const auto& [d, a, b] : order) {
+    const std::size_t ga = find(a), gb = find(b);
+    if (ga == gb || (!isFragment(ga) && !isFragment(gb))) continue;
+    group[ga] = gb;
+    size[gb] += size[ga];
+    nearest[gb] = std::min(nearest[gb], nearest[ga]);
+  }
+  std::vector<Indices> merged(clusters.size());
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    Indices& m = merged[find(c)];
+    m.insert(m.end(), clusters[c].begin(), clusters[c].end());
+  }
+  clusters.clear();
+  for (Indices& m : merged) {
+    if (!m.empty()) clusters.push_back(std::move(m));
+  }
+}
+
+/// Roots the candidate at the stem: its skeleton's base (extended to the stem surface) and
+/// the elevations that tell a collared leaf from the whorl leaning out of the trunk.
+void rootCandidate(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis, const StemTrunk& trunk,
+                   const SegmentationParams& p, Candidate& c) {
+  std::vector<Eigen::Vector3f> lp;
+  lp.reserve(c.points.size());
+  for (std::size_t i : c.points) lp.push_back(pts[i]);
+  LeafBaseHint hint;
+  hint.stem = axis;
+  c.contact = pts[lowestContact(pts, c.points, trunk)].cast<double>();
+  if (std::getenv("ROOT_CONTACT")) hint.root_base = c.contact;
+  LeafSkeletonParams sp = p.skeleton;
+  sp.max_tip_extension_m = 0;
+  const auto skel = fitLeafSkeleton(lp, hint, sp);
+  if (!skel) {
+    c.base = pts[c.points.front()].cast<double>();
+    return;
+  }
+  const std::vector<Eigen::Vector3d>& poly = skel->polyline_base;
+  if (std::getenv("SK_DEBUG") && c.points.size() > 300) {
+    std::fprintf(stderr, "skel n %zu root z %.3f d %.4f ext %.3f:", c.points.size(), hint.root_base->z() - axis.point_base.z(), axis.distance(*hint.root_base), skel->base_extension_m);
+    for (std::size_t k = 0; k < poly.size() && k < 12; ++k) std::fprintf(stderr, " (%.3f %.4f)", poly[k].z() - axis.point_base.z(), axis.distance(poly[k]));
+    std::fprintf(stderr, "\n");
+  }
+  c.base = poly.front();
+  const auto elevation = [](const Eigen::Vector3d& d) { return std::atan2(d.z(), d.head<2>().norm()); };
+  c.first_elevation = elevation(pointAtArc(poly, 0.015) - poly.front());
+  c.chord_elevation = elevation(poly.back() - poly.front());
+  // The chord tells them apart best: a whorl leaf rises at 66 deg or more from base to tip,
+  // the top collared leaf at 55 deg or less; the first part of either is noisy.
+  c.steep = c.chord_elevation >= p.whorl_min_elevation_rad;
+}
+
+/// Robust: trunk trace, leaf clusters rooted by their skeletons, top collar, whorl.
+void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trusted, const SegmentationParams& p,
+                   StemLeafSegmentation& out) {
+  const double soil = out.soil_height_m;
+  const std::optional<StemAxis> ransac = findStemAxis(pts, trusted, soil, p.trunk);
+  StemTrunk trunk;
+  if (ransac) trunk = traceStemTrunk(pts, trusted, *ransac, p.trunk);
+  if (!ransac || trunk.z.size() < 3) {
+    out.warnings.push_back("robust segmentation: no near-vertical stem found; all points clustered as leaves");
+    clusterAllAsLeaves(pts, trusted, p, out);
+    return;
+  }
+  Indices column, rest;
+  for (std::size_t i : trusted) (trunk.contains(pts[i], p.trunk.slice_m) ? column : rest).push_back(i);
+
+  // Clusters holding two organs (the whorl and the top collared leaf leave the stem
+  // together; touching blades) split where their geodesic skeleton branches.
+  std::vector<Indices> clusters;
+  for (Indices& cl : euclideanClusters(pts, rest, p.cluster_tolerance_m)) {
+    if (cl.size() < 2 * p.branches.min_points) {
+      clusters.push_back(std::move(cl));
+      continue;
+    }
+    std::vector<Eigen::Vector3f> cp;
+    for (std::size_t i : cl) cp.push_back(pts[i]);
+    const std::vector<double> rd = contactScore(pts, cl, trunk);
+    const auto parts = splitGeodesicBranches(cp, rd, p.branches);
+    if (std::getenv("SEG_DEBUG")) std::fprintf(stderr, "  split %zu -> %zu parts\n", cl.size(), parts.size());
+    for (const auto& part : parts) {
+      Indices sub;
+      for (std::size_t k : part) sub.push_back(cl[k]);
+      clusters.push_back(std::move(sub));
+    }
+  }
+  mergeFragments(pts, trunk, p, clusters);
+  std::vector<Candidate> cands;
+  for (Indices& cl : clusters) {
+    Candidate c;
+    c.nearest = 1e9;
+    for (std::size_t i : cl) {
+      const double d = trunk.distance(pts[i]);
+      c.reach = std::max(c.reach, d);
+      c.nearest = std::min(c.nearest, d);
+    }
+    c.points = std::move(cl);
+    // Too small or too short to be a blade: the trunk's ragged edge, or noise; a small piece
+    // away from the stem (a tip cut off by a gap) cannot be told from noise either.
+    const bool attached = c.nearest <= trunk.radius + p.max_attach_gap_m;
+    if (c.points.size() < p.min_leaf_points || c.reach - trunk.radius < p.min_leaf_reach_m ||
+        (!attached && c.points.size() < p.min_detached_leaf_points)) {
+      if (c.nearest <= trunk.radius + p.cluster_tolerance_m) column.insert(column.end(), c.points.begin(), c.points.end());
+      continue;
+    }
+    cands.push_back(std::move(c));
+  }
+
+  // Two passes: an axis through the whole trace roots the leaves; the top collar they give
+  // bounds the stem, whose own axis then roots them again.
+  // The lower trace is stem (the whorl above it may lean); its axis roots the first pass.
+  const double lower = trunk.z.front() + 0.4 * (trunk.z.back() - trunk.z.front());
+  Indices low;
+  for (std::size_t i : column) {
+    if (pts[i].z() <= lower) low.push_back(i);
+  }
+  std::optional<StemAxis> axis = fitStemAxis(pts, low, trunk, trunk.z.front(), lower, soil, p.trunk);
+  if (!axis) axis = ransac;
+  double top_collar = -1e9;
+  for (int pass = 0; pass < 2; ++pass) {
+    top_collar = -1e9;
+    for (Candidate& c : cands) {
+      rootCandidate(pts, *axis, trunk, p, c);
+      if (!c.steep && c.nearest <= trunk.radius + p.max_attach_gap_m && c.reach - trunk.radius >= p.min_collar_reach_m) {
+        top_collar = std::max(top_collar, c.base.z());
+      }
+    }
+    if (top_collar < soil) break;
+    // The stem's radius from its points away from the collars, where leaf bases widen it.
+    Indices stem;
+    for (std::size_t i : column) {
+      if (pts[i].z() > top_collar) continue;
+      bool at_collar = false;
+      for (const Candidate& c : cands) at_collar = at_collar || std::abs(pts[i].z() - c.base.z()) < 0.008;
+      if (!at_collar) stem.push_back(i);
+    }
+    auto refit = fitStemAxis(pts, stem, trunk, trunk.z.front(), top_collar, soil, p.trunk);
+    if (!refit) break;
+    // Too little stem below the collar to measure its width: keep the first estimate.
+    if (refit->radius_m <= p.trunk.min_radius_m) refit->radius_m = axis->radius_m;
+    axis = refit;
+  }
+  if (std::getenv("SEG_DEBUG")) {
+    std::fprintf(stderr, "trunk %zu nodes z %.3f..%.3f r %.4f axis r %.4f top_collar %.3f\n", trunk.z.size(), trunk.z.front() - soil, trunk.z.back() - soil, trunk.radius, axis->radius_m, top_collar - soil);
+    std::vector<std::uint32_t> tl;
+    if (FILE* f = std::fopen("/tmp/seg_labels.bin", "rb")) { tl.resize(pts.size()); if (std::fread(tl.data(), 4, pts.size(), f) != pts.size()) tl.clear(); std::fclose(f); }
+    for (const Candidate& c : cands) {
+      std::map<std::uint32_t, int> comp; for (std::size_t i : c.points) if (!tl.empty()) comp[tl[i]]++;
+      std::string cs; for (auto [l, n] : comp) cs += " " + std::to_string(l) + ":" + std::to_string(n);
+      std::fprintf(stderr, "  cand n %zu reach %.3f elev %.2f/%.2f base z %.3f nearest %.4f steep %d {%s}\n", c.points.size(), c.reach, c.first_elevation, c.chord_elevation, c.base.z() - soil, c.nearest, c.steep, cs.c_str());
+    }
+  }
+  out.stem = axis;
+  if (top_collar < soil) {
+    top_collar = trunk.z.back();
+    out.warnings.push_back("robust segmentation: no collared leaf found; the stem top is the traced column top");
+  }
+  out.stem_top_z = top_collar;
+
+  SegmentedLeaf whorl;
+  whorl.whorl = true;
+  whorl.base_base = axis->pointAtHeight(top_collar);
+  constexpr double kWhorlAboveCollarM = 0.004;  // the sheath reaches a little above the collar
+  for (std::size_t i : column) {
+    (pts[i].z() > top_collar + kWhorlAboveCollarM ? whorl.points : out.stem_points).push_back(i);
+  }
+  constexpr double kCollarToleranceM = 0.01;
+  constexpr double kAboveCollarM = 0.015;
+  for (Candidate& c : cands) {
+    // A steep cluster from at or above the top collar is the whorl leaning out of the trunk;
+    // below it, a steeply rising collared leaf.
+    // No collared leaf grows above the top collar: anything attached higher is the whorl.
+    const bool above = c.base.z() > top_collar + kAboveCollarM && c.nearest <= trunk.radius + p.max_attach_gap_m;
+    if ((c.steep && c.base.z() >= top_collar - kCollarToleranceM) || above) {
+      whorl.points.insert(whorl.points.end(), c.points.begin(), c.points.end());
+      continue;
+    }
+    SegmentedLeaf leaf;
+    leaf.points = std::move(c.points);
+    leaf.base_base = c.base;
+    leaf.contact_base = c.contact;
+    out.leaves.push_back(std::move(leaf));
+  }
+  if (whorl.points.size() >= p.min_leaf_points) out.leaves.push_back(std::move(whorl));
+}
+
+}  // namespace
+
+StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_height_m,
+                                       const SegmentationParams& params) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StemLeafSegmentation out;
+  out.soil_height_m = soil_height_m;
+  const std::vector<Eigen::Vector3f>& pts = cloud.points_base;
+  const bool has_conf = cloud.confidence.size() == pts.size();
+  std::vector<char> is_trusted(pts.size(), 0);
+  Indices trusted;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!pts[i].allFinite() || pts[i].z() < soil_height_m + params.soil_margin_m) continue;
+    if (has_conf && cloud.confidence[i] < params.min_confidence) continue;
+    is_trusted[i] = 1;
+    trusted.push_back(i);
+  }
+  out.trusted_points = trusted.size();
+  if (trusted.size() < params.min_leaf_points) {
+    out.warnings.push_back("segmentation: only " + std::to_string(trusted.size()) +
+                           " trusted plant points above the soil; nothing to segment");
+  } else if (params.method == SegmentationMethod::Thesis) {
+    segmentThesis(pts, trusted, params, out);
+  } else {
+    segmentRobust(pts, trusted, params, out);
+  }
+  if (out.leaves.empty() && trusted.size() >= params.min_leaf_points) out.warnings.push_back("segmentation: no leaf found");
+  orderLeaves(out);
+  finishLabels(pts, is_trusted, out);
+  out.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+StemLeafSegmentation segmentStemLeaves(const std::vector<Eigen::Vector3f>& points_base, double soil_height_m,
+                                       const SegmentationParams& params) {
+  MergedCloud cloud;
+  cloud.points_base = points_base;
+  return segmentStemLeaves(cloud, soil_height_m, params);
+}
+
+}  // namespace phenoarm::core

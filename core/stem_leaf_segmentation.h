@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geodesic_branches.h"
+#include "core/leaf_skeleton.h"
+#include "core/stem_axis.h"
+#include "core/stem_trunk.h"
+#include "core/view_merge.h"
+
+namespace phenoarm::core {
+
+/// Which stem/leaf segmentation runs.
+enum class SegmentationMethod {
+  /// The thesis method: the densest column of the points projected on the horizontal axes
+  /// is the stem, from the soil to its highest point (so it swallows the upright whorl
+  /// leaf); Euclidean cluster extraction splits the rest into leaves.
+  Thesis,
+  /// The stem and whorl traced as one column (stem_trunk.h) from a RANSAC axis; leaves are
+  /// the Euclidean clusters around it, each rooted at the stem by its skeleton extended to
+  /// the stem surface. The top collar is the highest base of a leaf that leaves the stem
+  /// sideways; the column above it, and steep clusters leaning out of it, are the whorl.
+  Robust,
+};
+
+/// Parameters of segmentStemLeaves. Lengths in metres, base frame (+z up).
+struct SegmentationParams {
+  SegmentationMethod method = SegmentationMethod::Robust;
+  /// Points below this confidence are mixed or weak pixels: they do not shape the stem or
+  /// the leaves (they are labelled afterwards by their nearest trusted neighbour). 0 trusts
+  /// every point; clouds without confidence are trusted throughout.
+  float min_confidence = 0.5f;
+  /// Points lower than soil height + this are soil noise, never plant.
+  double soil_margin_m = 0.004;
+  double cluster_tolerance_m = 0.008;  ///< Euclidean clustering linkage distance
+  std::size_t min_leaf_points = 6;     ///< smaller clusters are noise
+  /// A cluster that does not touch the trunk (see max_attach_gap_m) needs this many points
+  /// to count as a leaf whose base is hidden; smaller ones are noise or cut-off tips.
+  std::size_t min_detached_leaf_points = 20;
+
+  // Thesis method.
+  double thesis_bin_m = 0.004;              ///< histogram bin along each horizontal axis
+  double thesis_stem_half_width_m = 0.008;  ///< the stem column: this far around the peak
+
+  // Robust method.
+  StemTrunkParams trunk;
+  /// Splits clusters that hold two organs where their geodesic skeleton branches.
+  GeodesicBranchParams branches;
+  /// Roots each leaf cluster at the stem (its base: skeleton extended to the stem surface).
+  LeafSkeletonParams skeleton;
+  /// A cluster is a leaf only when it reaches this far beyond the trunk (else it is the
+  /// trunk's ragged edge or noise).
+  double min_leaf_reach_m = 0.015;
+  /// A cluster whose base-to-tip chord rises this steeply, from at or above the top collar,
+  /// is the whorl leaf leaning out of the trunk, not a collared leaf.
+  double whorl_min_elevation_rad = 1.12;
+  /// Only leaves whose nearest point lies within this distance of the trunk surface set the
+  /// top collar (a blade cut off from the stem by an occluder has an uncertain base).
+  double max_attach_gap_m = 0.025;
+  /// Pieces of one leaf (cut by an occluder or a thin stretch) are joined across gaps up to
+  /// this size when one of them is small (fewer than fragment_max_points) or does not touch
+  /// the trunk.
+  double fragment_gap_m = 0.02;
+  std::size_t fragment_max_points = 40;
+  /// ... and only leaves reaching this far beyond the trunk: the top collared leaf is among
+  /// the longest, while fragments of the opening whorl leaf hug the trunk.
+  double min_collar_reach_m = 0.04;
+};
+
+/// One segmented leaf.
+struct SegmentedLeaf {
+  int index = 0;                  ///< 1-based, bottom to top by base height; label leafLabel(index)
+  std::vector<std::size_t> points;  ///< indices into the input cloud (trusted points only)
+  bool whorl = false;             ///< the unfolding top leaf, leaving the stem along its axis
+  Eigen::Vector3d base_base = Eigen::Vector3d::Zero();  ///< estimated collar (see Robust)
+  /// Robust: the leaf's lowest contact with the stem column (the collar is a little lower).
+  Eigen::Vector3d contact_base = Eigen::Vector3d::Zero();
+};
+
+/// What segmentStemLeaves found, per input point and per organ.
+struct StemLeafSegmentation {
+  /// Per input point: kLabelStem, leafLabel(k) or kLabelBackground (noise, soil, unassigned).
+  std::vector<std::uint32_t> labels;
+  std::vector<std::size_t> stem_points;  ///< trusted points of the stem
+  std::vector<SegmentedLeaf> leaves;     ///< bottom to top
+  std::optional<StemAxis> stem;          ///< axis and radius; empty when no stem was found
+  /// Height (base z) of the stem's top: the top collar (Robust), or the highest stem point
+  /// (Thesis). Empty without a stem.
+  std::optional<double> stem_top_z;
+  double soil_height_m = 0;
+  std::size_t trusted_points = 0;  ///< points at or above min_confidence
+  std::vector<std::string> warnings;
+  double elapsed_ms = 0;
+};
+
+/// Splits a cleaned plant cloud (table, pot, soil, background and outliers already removed;
+/// base frame) into stem and leaves. `soil_height_m` is the soil surface z (height zero).
+/// Only `points_base` and, when present, `confidence` of the cloud are used.
+///
+/// Never fails: an empty cloud, no stem or no leaves give an empty result with a warning
+/// saying what was not found. Deterministic and re-entrant.
+StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_height_m,
+                                       const SegmentationParams& params = {});
+
+/// As above for bare positions (every point trusted).
+StemLeafSegmentation segmentStemLeaves(const std::vector<Eigen::Vector3f>& points_base,
+                                       double soil_height_m, const SegmentationParams& params = {});
+
+}  // namespace phenoarm::core
