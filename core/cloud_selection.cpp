@@ -10,13 +10,15 @@ namespace {
 template <class T>
 void checkParallel(const std::vector<T>& array, std::size_t n, const char* name) {
   if (!array.empty() && array.size() != n) {
-    throw std::invalid_argument(std::string("MergedCloud::") + name + " has " + std::to_string(array.size()) +
-                                " entries for " + std::to_string(n) + " points");
+    throw std::invalid_argument(std::string("MergedCloud::") + name + " has " +
+                                std::to_string(array.size()) + " entries for " + std::to_string(n) +
+                                " points");
   }
 }
 
 template <class T>
-void gather(const std::vector<T>& from, const std::vector<std::size_t>& indices, std::vector<T>& to) {
+void gather(const std::vector<T>& from, const std::vector<std::size_t>& indices,
+            std::vector<T>& to) {
   if (from.empty()) return;
   to.reserve(indices.size());
   for (std::size_t i : indices) to.push_back(from[i]);
@@ -50,8 +52,9 @@ MergedCloud selectPoints(const MergedCloud& cloud, const std::vector<std::size_t
 
 MergedCloud selectPoints(const MergedCloud& cloud, const std::vector<std::uint8_t>& keep) {
   if (keep.size() != cloud.points_base.size()) {
-    throw std::invalid_argument("selectPoints: mask has " + std::to_string(keep.size()) + " entries for " +
-                                std::to_string(cloud.points_base.size()) + " points");
+    throw std::invalid_argument("selectPoints: mask has " + std::to_string(keep.size()) +
+                                " entries for " + std::to_string(cloud.points_base.size()) +
+                                " points");
   }
   return selectPoints(cloud, maskToIndices(keep));
 }

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "core/neighbour_grid.h"
+#include "core/point_grid.h"
 
 namespace phenoarm::core {
 
@@ -14,7 +14,7 @@ std::vector<std::vector<std::size_t>> euclideanClusters(const std::vector<Eigen:
   sub.reserve(subset.size());
   for (std::size_t i : subset) sub.push_back(points[i]);
   const auto tol = static_cast<float>(tolerance_m);
-  const NeighbourGrid grid(sub, tol);
+  const PointGrid grid(sub, tol);
   std::vector<char> seen(sub.size(), 0);
   std::vector<std::vector<std::size_t>> clusters;
   std::vector<int> nb, stack;
@@ -27,7 +27,7 @@ std::vector<std::vector<std::size_t>> euclideanClusters(const std::vector<Eigen:
       const int i = stack.back();
       stack.pop_back();
       cluster.push_back(subset[static_cast<std::size_t>(i)]);
-      grid.radiusSearch(sub[static_cast<std::size_t>(i)], tol, nb);
+      grid.within(sub[static_cast<std::size_t>(i)], tol, nb);
       for (int j : nb) {
         if (!seen[static_cast<std::size_t>(j)]) {
           seen[static_cast<std::size_t>(j)] = 1;

@@ -5,11 +5,8 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/geodesic_distance.h"
-#include "core/neighbour_grid.h"
 
 namespace phenoarm::core {
 namespace {
@@ -45,21 +42,20 @@ std::vector<std::vector<std::size_t>> splitGeodesicBranches(const std::vector<Ei
   for (std::size_t i = 0; i < n; ++i) {
     if (root_distance[i] <= rmin + p.root_band_m) seed[i] = 0;
   }
-  const std::vector<double> g = geodesicDistances(pts, std::move(seed), p.neighbour_radius_m);
+  const RadiusGraph graph(pts, p.neighbour_radius_m);
+  const std::vector<double> g = graph.distances(std::move(seed));
   std::vector<int> level(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (g[i] < kInf) level[i] = static_cast<int>(g[i] / p.level_m);
   }
 
   // Level-set components (union-find over same-level edges) become the skeleton nodes.
-  const auto radius = static_cast<float>(p.neighbour_radius_m);
-  const NeighbourGrid grid(pts, radius);
   std::vector<std::vector<int>> nbs(n);
   std::vector<int> uf(n);
   std::iota(uf.begin(), uf.end(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (level[i] < 0) continue;
-    grid.radiusSearch(pts[i], radius, nbs[i]);
+    nbs[i].assign(graph.neighboursBegin(i), graph.neighboursEnd(i));
     for (int j : nbs[i]) {
       if (level[static_cast<std::size_t>(j)] == level[i]) uf[static_cast<std::size_t>(findRoot(uf, j))] = findRoot(uf, static_cast<int>(i));
     }
@@ -150,9 +146,6 @@ std::vector<std::vector<std::size_t>> splitGeodesicBranches(const std::vector<Ei
       k = deepest;
     }
   };
-  if (std::getenv("BR_DEBUG") && n > 200) {
-    for (std::size_t k = 0; k < nodes.size(); ++k) std::fprintf(stderr, "   node %zu lvl %d n %zu parent %d h %d rejoin %d kids %zu\n", k, nodes[k].level, counts[k], nodes[k].parent, nodes[k].height, nodes[k].rejoins, nodes[k].children.size());
-  }
   // Decompose: a part follows its deepest child; qualifying side children start new parts.
   int parts_made = 0;
   std::vector<std::pair<int, int>> todo;  // (node, part)

@@ -80,21 +80,6 @@ double extensionToStem(const StemAxis& stem, const Eigen::Vector3d& start, const
   return std::max(0.0, -wb / bb);
 }
 
-/// Closest approach between the ray o + l u (l >= 0) and the segment s + e t (0 <= e <= len):
-/// returns {distance, l, e}.
-Eigen::Vector3d rayToSegment(const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& s,
-                             const Eigen::Vector3d& t, double len) {
-  const Eigen::Vector3d w = o - s;
-  const double b = u.dot(t), d = u.dot(w), e_ = t.dot(w);
-  const double denom = 1.0 - b * b;
-  double e = denom > 1e-9 ? (e_ - b * d) / denom : 0.0;
-  e = std::clamp(e, 0.0, len);
-  double l = std::max(0.0, e * b - d);
-  e = std::clamp(l * b + e_, 0.0, len);
-  const double dist = (o + l * u - (s + e * t)).norm();
-  return {dist, l, e};
-}
-
 /// Follows the leaf beyond its last trusted point along mixed-pixel rays (see RaySamples).
 /// A ray alone says nothing about depth, so a point counts as seen only where rays of at
 /// least two views pass it (multi-view consensus). Each step tries points in a cone ahead
@@ -208,8 +193,8 @@ Result<std::vector<Eigen::Vector3d>> geodesicMidrib(const std::vector<Eigen::Vec
                                                     const LeafBaseHint& hint, const LeafSkeletonParams& params,
                                                     std::size_t& used) {
   const std::vector<double> rd = rootDistances(ptsd, hint);
-  std::vector<double> g =
-      geodesicDistances(pts, seedsNear(rd, params.root_band_m), params.neighbour_radius_m, params.max_gap_m);
+  const RadiusGraph graph(pts, params.neighbour_radius_m);
+  std::vector<double> g = graph.distances(seedsNear(rd, params.root_band_m), params.max_gap_m);
   // Against a stem, slice from the tip: the tip (farthest from the stem) is unambiguous, while
   // the part nearest the stem can be anywhere along a blade that touches it; fitLeafSkeleton
   // then cuts the skeleton where it first reaches the stem.
@@ -221,7 +206,7 @@ Result<std::vector<Eigen::Vector3d>> geodesicMidrib(const std::vector<Eigen::Vec
     }
     std::vector<double> dt(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) dt[i] = (ptsd[i] - ptsd[tip]).norm();
-    g = geodesicDistances(pts, seedsNear(dt, params.root_band_m), params.neighbour_radius_m, params.max_gap_m);
+    g = graph.distances(seedsNear(dt, params.root_band_m), params.max_gap_m);
   }
 
   // One node per geodesic slice: the centroid of the slice's points.
@@ -411,8 +396,8 @@ SkeletonProjection projectOntoSkeleton(const std::vector<Eigen::Vector3d>& polyl
   return best;
 }
 
-Result<LeafSkeleton> fitLeafSkeleton(const std::vector<Eigen::Vector3f>& points_base, const LeafBaseHint& hint,
-                                     const LeafSkeletonParams& params, const RaySamples* rays) {
+Result<LeafMidrib> traceLeafMidrib(const std::vector<Eigen::Vector3f>& points_base, const LeafBaseHint& hint,
+                                   const LeafSkeletonParams& params) {
   std::vector<Eigen::Vector3f> pts;
   std::vector<Eigen::Vector3d> ptsd;
   for (const auto& p : points_base) {
@@ -424,12 +409,20 @@ Result<LeafSkeleton> fitLeafSkeleton(const std::vector<Eigen::Vector3f>& points_
     return makeError(ErrorCode::InvalidInput, "a leaf skeleton needs at least 3 points, got " +
                                                   std::to_string(pts.size()));
   }
-  LeafSkeleton skel;
+  LeafMidrib midrib;
   auto line = params.method == SkeletonMethod::Thesis ? thesisMidrib(ptsd, hint, params)
-                                                      : geodesicMidrib(pts, ptsd, hint, params, skel.points_used);
+                                                      : geodesicMidrib(pts, ptsd, hint, params, midrib.points_used);
   if (!line) return line.error();
-  std::vector<Eigen::Vector3d>& poly = *line;
-  if (params.method == SkeletonMethod::Thesis) skel.points_used = pts.size();
+  if (params.method == SkeletonMethod::Thesis) midrib.points_used = pts.size();
+  midrib.polyline_base = std::move(*line);
+  return midrib;
+}
+
+LeafSkeleton completeLeafSkeleton(const LeafMidrib& midrib, const LeafBaseHint& hint, const LeafSkeletonParams& params,
+                                  const RaySamples* rays) {
+  LeafSkeleton skel;
+  skel.points_used = midrib.points_used;
+  std::vector<Eigen::Vector3d> poly = midrib.polyline_base;
 
   // Base: to the anchor, or back along the first direction to the stem surface.
   if (hint.anchor_base) {
@@ -440,9 +433,9 @@ Result<LeafSkeleton> fitLeafSkeleton(const std::vector<Eigen::Vector3f>& points_
     }
   } else if (hint.stem) {
     // A skeleton rooted below the collar runs along the stem before it leaves it: the leaf
-    // starts where it last touches the stem, seen from the tip.
-    // Where the stem is hidden the skeleton may never come that close: then it touches where
-    // it first comes within the margin of its closest approach (it then runs along the stem).
+    // starts where it last touches the stem, seen from the tip. Where the stem is hidden the
+    // skeleton may never come that close: then it touches where it first comes within the
+    // margin of its closest approach.
     double closest = kInf;
     for (const auto& q : poly) closest = std::min(closest, hint.stem->distance(q));
     const double touch = std::max(hint.stem->radius_m, closest) + params.stem_touch_margin_m;
@@ -452,13 +445,23 @@ Result<LeafSkeleton> fitLeafSkeleton(const std::vector<Eigen::Vector3f>& points_
         break;
       }
     }
-  }
-  if (!hint.anchor_base && hint.stem && poly.size() >= 2 && params.max_base_extension_m > 0) {
-    const Eigen::Vector3d back = -endTangent(poly, false, 0.015);
-    const double lambda = std::min(params.max_base_extension_m, extensionToStem(*hint.stem, poly.front(), back));
-    if (lambda > 1e-6) {
-      poly.insert(poly.begin(), poly.front() + lambda * back);
-      skel.base_extension_m = lambda;
+    if (poly.size() >= 2 && params.max_base_extension_m > 0) {
+      // The traced midrib's first centimetres bend down into the stem where leaf and stem
+      // points meet, so its first direction alone puts the collar low: blend in the
+      // horizontal direction towards the axis.
+      const Eigen::Vector3d& a = hint.stem->direction;
+      Eigen::Vector3d inward = hint.stem->point_base - poly.front();
+      inward -= inward.dot(a) * a;
+      Eigen::Vector3d back = -endTangent(poly, false, 0.015);
+      if (inward.norm() > 1e-9) {
+        const double f = params.base_inward_weight;
+        back = ((1 - f) * back + f * inward.normalized()).normalized();
+      }
+      const double lambda = std::min(params.max_base_extension_m, extensionToStem(*hint.stem, poly.front(), back));
+      if (lambda > 1e-6) {
+        poly.insert(poly.begin(), poly.front() + lambda * back);
+        skel.base_extension_m = lambda;
+      }
     }
   }
 
@@ -473,6 +476,13 @@ Result<LeafSkeleton> fitLeafSkeleton(const std::vector<Eigen::Vector3f>& points_
   skel.tip_extension_m = skel.length_m - before_tip;
   skel.polyline_base = std::move(poly);
   return skel;
+}
+
+Result<LeafSkeleton> fitLeafSkeleton(const std::vector<Eigen::Vector3f>& points_base, const LeafBaseHint& hint,
+                                     const LeafSkeletonParams& params, const RaySamples* rays) {
+  auto midrib = traceLeafMidrib(points_base, hint, params);
+  if (!midrib) return midrib.error();
+  return completeLeafSkeleton(*midrib, hint, params, rays);
 }
 
 }  // namespace phenoarm::core

@@ -57,6 +57,11 @@ struct LeafSkeletonParams {
   /// Extend the base along the skeleton's first direction to the stem surface (the collar),
   /// which the pot rim or the stem itself often hides, by at most this much.
   double max_base_extension_m = 0.06;
+  /// The base extension's direction: the skeleton's first direction blended with the
+  /// horizontal direction towards the stem axis by this weight (0..1). Chosen with
+  /// bench-error-breakdown on seeds unlike the benchmark's: 0 put simulated collars 5.5 mm
+  /// low, 0.5 put them 3 mm high, 0.3 within 0.5 mm.
+  double base_inward_weight = 0.3;
   /// Extend the tip along the skeleton's last direction as far as mixed-pixel rays support
   /// it (see RaySamples), by at most this much; 0 turns ray tip recovery off.
   double max_tip_extension_m = 0.05;
@@ -66,7 +71,11 @@ struct LeafSkeletonParams {
   double tip_ray_max_gap_m = 0.008;
   /// Added to the tip along the last direction: the part of a tapering tip narrower than
   /// about a third of a pixel, which no pixel sees.
-  double tip_allowance_m = 0.0;
+  /// 10 mm: a tip narrower than about two pixels (6 mm at 0.7 m) is never seen whole, and
+  /// a maize blade tapering over its outer half to a point (width/length about 0.09) is that
+  /// narrow over its last ~20 mm, of which ray recovery finds about half (bench-error-
+  /// breakdown: without it leaves came out 5 % short, with it 1 % long, median).
+  double tip_allowance_m = 0.010;
 };
 
 /// Where a leaf starts, for rooting and extending its skeleton.
@@ -90,6 +99,25 @@ struct LeafSkeleton {
   double tip_extension_m = 0;   ///< part added at the tip by ray recovery and allowance
   std::size_t points_used = 0;  ///< points that entered the fit (connected to the root)
 };
+
+/// A traced midrib before its base and tip are completed (see completeLeafSkeleton).
+struct LeafMidrib {
+  std::vector<Eigen::Vector3d> polyline_base;  ///< base to tip, at least two points
+  std::size_t points_used = 0;                 ///< points connected to the root
+};
+
+/// The first half of fitLeafSkeleton: the midrib through the leaf's points, oriented base to
+/// tip by `hint`, without cutting it at the stem, extending its base or recovering its tip.
+/// Fails as fitLeafSkeleton. The expensive half: callers that try several stem axes trace
+/// once and complete per axis.
+Result<LeafMidrib> traceLeafMidrib(const std::vector<Eigen::Vector3f>& points_base, const LeafBaseHint& hint,
+                                   const LeafSkeletonParams& params);
+
+/// The second half of fitLeafSkeleton: cuts the midrib where it last touches the stem (seen
+/// from the tip) and extends its base to the stem surface or the anchor, then recovers the
+/// tip from `rays` (may be null) and adds the tip allowance. Never fails.
+LeafSkeleton completeLeafSkeleton(const LeafMidrib& midrib, const LeafBaseHint& hint, const LeafSkeletonParams& params,
+                                  const RaySamples* rays = nullptr);
 
 /// Traces the midrib of one leaf from its points (base frame, metres).
 ///

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -64,6 +65,21 @@ double predictRange(const ViewImage& img, int c, int r, const MixedPixelParams& 
   return seed;
 }
 
+/// Largest range among the trusted 8-neighbours of (c, r) that lie beyond `beyond`;
+/// infinity when none does.
+double farNeighbourRange(const ViewImage& img, int c, int r, double beyond) {
+  double far = -1;
+  for (int dr = -1; dr <= 1; ++dr) {
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int cc = c + dc, rr = r + dr;
+      if ((!dc && !dr) || cc < 0 || rr < 0 || cc >= img.w || rr >= img.h) continue;
+      const std::size_t px = static_cast<std::size_t>(rr * img.w + cc);
+      if (img.state[px] == kTrusted && img.range[px] > beyond) far = std::max(far, img.range[px]);
+    }
+  }
+  return far > 0 ? far : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 std::vector<ViewGeometry> viewGeometry(const LoadedSession& session) {
@@ -80,57 +96,94 @@ std::vector<ViewGeometry> viewGeometry(const LoadedSession& session) {
   return views;
 }
 
-MixedPixelResult recoverMixedPixels(const MergedCloud& cloud, const std::vector<ViewGeometry>& views,
+MixedPixelResult recoverMixedPixels(MergedCloud cloud, const std::vector<ViewGeometry>& views,
                                     const MixedPixelParams& params) {
   MixedPixelResult out;
-  out.cloud = cloud;
-  const std::size_t n = cloud.points_base.size();
+  out.cloud = std::move(cloud);
+  const std::size_t n = out.cloud.points_base.size();
   out.recovered.assign(n, 0);
-  if (cloud.view_index.size() != n || cloud.pixel_index.size() != n || cloud.confidence.size() != n) return out;
-  for (std::size_t i = 0; i < n; ++i) out.weak += cloud.confidence[i] < params.min_confidence;
+  const MergedCloud& c = out.cloud;
+  if (c.view_index.size() != n || c.pixel_index.size() != n || c.confidence.size() != n) return out;
+  for (std::size_t i = 0; i < n; ++i) out.weak += c.confidence[i] < params.min_confidence;
 
+  // One pass over the points fills every view's image.
+  std::vector<ViewImage> images(views.size());
   for (std::size_t v = 0; v < views.size(); ++v) {
-    const ViewGeometry& g = views[v];
-    if (g.width == 0 || g.height == 0) continue;
-    ViewImage img;
-    img.w = static_cast<int>(g.width);
-    img.h = static_cast<int>(g.height);
+    ViewImage& img = images[v];
+    img.w = static_cast<int>(views[v].width);
+    img.h = static_cast<int>(views[v].height);
     const std::size_t pixels = static_cast<std::size_t>(img.w) * static_cast<std::size_t>(img.h);
     img.point.assign(pixels, -1);
     img.state.assign(pixels, kEmpty);
     img.range.assign(pixels, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (cloud.view_index[i] != v || cloud.pixel_index[i] >= pixels || !cloud.points_base[i].allFinite()) continue;
-      const std::size_t px = cloud.pixel_index[i];
-      img.point[px] = static_cast<int>(i);
-      img.state[px] = cloud.confidence[i] >= params.min_confidence ? kTrusted : kWeak;
-      img.range[px] = (cloud.points_base[i].cast<double>() - g.origin_base).norm();
+  }
+  const MergedCloud& in = out.cloud;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t v = in.view_index[i];
+    if (v >= views.size() || !in.points_base[i].allFinite()) continue;
+    ViewImage& img = images[v];
+    const std::size_t px = in.pixel_index[i];
+    if (px >= img.point.size()) continue;
+    img.point[px] = static_cast<int>(i);
+    img.state[px] = in.confidence[i] >= params.min_confidence ? kTrusted : kWeak;
+    img.range[px] = (in.points_base[i].cast<double>() - views[v].origin_base).norm();
+  }
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    const ViewGeometry& g = views[v];
+    ViewImage& img = images[v];
+    const std::size_t pixels = img.point.size();
+    if (pixels == 0) continue;
+    // Ring by ring: the first ring is every weak pixel touching a trusted one, each next ring
+    // the weak pixels touching the last; the whole ring is decided before any of it counts,
+    // so the scan order does not matter.
+    std::vector<std::size_t> frontier;
+    for (std::size_t px = 0; px < pixels; ++px) {
+      if (img.state[px] == kWeak) frontier.push_back(px);
     }
     std::vector<std::pair<std::size_t, double>> ring;
-    for (int k = 0; k < params.max_rings; ++k) {
+    std::vector<std::uint8_t> queued(pixels, 0);
+    for (int k = 0; k < params.max_rings && !frontier.empty(); ++k) {
       ring.clear();
-      for (int r = 0; r < img.h; ++r) {
-        for (int c = 0; c < img.w; ++c) {
-          const std::size_t px = static_cast<std::size_t>(r * img.w + c);
-          if (img.state[px] != kWeak) continue;
-          const double pred = predictRange(img, c, r, params);
-          // A mixed pixel reads at or behind its foreground: a prediction well beyond the
-          // measured range is another surface behind this one.
-          if (!(pred > 0) || pred > img.range[px] + params.range_tolerance_m) continue;
-          ring.emplace_back(px, pred);
+      for (std::size_t px : frontier) {
+        if (img.state[px] != kWeak) continue;
+        const int c = static_cast<int>(px % g.width), r = static_cast<int>(px / g.width);
+        const double pred = predictRange(img, c, r, params);
+        // A mixed pixel reads at or behind its foreground: a prediction well beyond the
+        // measured range is another surface behind this one.
+        if (!(pred > 0) || pred > img.range[px] + params.range_tolerance_m) continue;
+        // ... and in front of its background: a weak pixel reading as far as a trusted
+        // neighbour behind the foreground saw only that background.
+        if (img.range[px] >= farNeighbourRange(img, c, r, pred + params.background_gap_m) - params.background_gap_m) {
+          continue;
         }
+        ring.emplace_back(px, pred);
       }
-      if (ring.empty()) break;
-      // The whole ring is decided before any of it counts, so the scan order does not matter.
+      frontier.clear();
       for (const auto& [px, pred] : ring) {
         img.state[px] = kRecovered;
         img.range[px] = pred;
         const auto i = static_cast<std::size_t>(img.point[px]);
-        const Eigen::Vector3d dir = (cloud.points_base[i].cast<double>() - g.origin_base).normalized();
+        const Eigen::Vector3d dir = (out.cloud.points_base[i].cast<double>() - g.origin_base).normalized();
         out.cloud.points_base[i] = (g.origin_base + pred * dir).cast<float>();
         out.cloud.confidence[i] = params.recovered_confidence;
         out.recovered[i] = 1;
         ++out.recovered_count;
+      }
+      // The next ring: weak pixels touching what this one recovered.
+      std::fill(queued.begin(), queued.end(), 0);
+      for (const auto& [px, pred] : ring) {
+        const int c = static_cast<int>(px % g.width), r = static_cast<int>(px / g.width);
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int cc = c + dc, rr = r + dr;
+            if (cc < 0 || rr < 0 || cc >= img.w || rr >= img.h) continue;
+            const std::size_t q = static_cast<std::size_t>(rr * img.w + cc);
+            if (img.state[q] == kWeak && !queued[q]) {
+              queued[q] = 1;
+              frontier.push_back(q);
+            }
+          }
+        }
       }
     }
   }

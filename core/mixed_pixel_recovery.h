@@ -39,6 +39,9 @@ struct MixedPixelParams {
   /// A mixed pixel reads farther than its foreground, never much nearer: a prediction more
   /// than this beyond the measured range belongs to another surface.
   double range_tolerance_m = 0.01;
+  /// A trusted neighbour this far behind the prediction is background; a weak pixel reading
+  /// within this of it saw only that background and is not recovered.
+  double background_gap_m = 0.02;
   /// Confidence given to recovered samples: at the trust threshold, so segmentation uses
   /// them as surface samples.
   float recovered_confidence = 0.5f;
@@ -61,9 +64,11 @@ struct MixedPixelResult {
 ///
 /// Needs view_index, pixel_index and confidence (else the cloud is returned unchanged) and
 /// the views' image sizes; views without a size are left alone. Points are never added or
-/// removed, so per-point arrays stay parallel. Run it after cropping the background and
-/// before the outlier filters, which would otherwise delete the flying pixels first.
-MixedPixelResult recoverMixedPixels(const MergedCloud& cloud, const std::vector<ViewGeometry>& views,
+/// removed, so per-point arrays stay parallel. The cloud is taken by value: move it in to
+/// avoid a copy. Run it on the merged views before the crop and the outlier filters (and
+/// instead of a flying-pixel filter): a tip's mixed pixels read between the tip and the wall
+/// behind, often outside the crop box, and the filters would delete them first.
+MixedPixelResult recoverMixedPixels(MergedCloud cloud, const std::vector<ViewGeometry>& views,
                                     const MixedPixelParams& params = {});
 
 }  // namespace phenoarm::core

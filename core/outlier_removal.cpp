@@ -25,7 +25,8 @@ std::vector<std::size_t> finiteIndices(const MergedCloud& cloud) {
   return finite;
 }
 
-OutlierResult finish(const MergedCloud& cloud, std::vector<std::uint8_t> keep, OutlierResult result) {
+OutlierResult finish(const MergedCloud& cloud, std::vector<std::uint8_t> keep,
+                     OutlierResult result) {
   result.removed = static_cast<std::size_t>(std::count(keep.begin(), keep.end(), 0));
   result.cloud = selectPoints(cloud, keep);
   result.keep = std::move(keep);
@@ -50,9 +51,11 @@ FlyingPixelResult removeFlyingPixels(const Cloud& view, const FlyingPixelParams&
       keep[i] = 1;
     }
   }
-  const bool organised = view.isOrganised() && static_cast<std::size_t>(view.width) * view.height == n;
+  const bool organised =
+      view.isOrganised() && static_cast<std::size_t>(view.width) * view.height == n;
   if (!organised && params.min_support > 0 && n > 0) {
-    result.warnings.push_back("flying pixels: the view is not organised, only the confidence test was applied");
+    result.warnings.push_back(
+        "flying pixels: the view is not organised, only the confidence test was applied");
   }
   if (organised && params.min_support > 0) {
     // Support is counted among confident neighbours only: a chain of mixed pixels along a
@@ -95,7 +98,8 @@ FlyingPixelResult removeFlyingPixels(const Cloud& view, const FlyingPixelParams&
   return result;
 }
 
-OutlierResult removeStatisticalOutliers(const MergedCloud& cloud, const StatisticalOutlierParams& params) {
+OutlierResult removeStatisticalOutliers(const MergedCloud& cloud,
+                                        const StatisticalOutlierParams& params) {
   OutlierResult result;
   const int k = std::max(1, params.k);
   const std::vector<std::size_t> finite = finiteIndices(cloud);
@@ -104,8 +108,9 @@ OutlierResult removeStatisticalOutliers(const MergedCloud& cloud, const Statisti
   if (n <= static_cast<std::size_t>(k)) {
     for (std::size_t i : finite) keep[i] = 1;
     if (n > 0) {
-      result.warnings.push_back("statistical outliers: only " + std::to_string(n) + " points for k = " +
-                                std::to_string(k) + " neighbours; nothing removed");
+      result.warnings.push_back("statistical outliers: only " + std::to_string(n) +
+                                " points for k = " + std::to_string(k) +
+                                " neighbours; nothing removed");
     }
     return finish(cloud, std::move(keep), std::move(result));
   }
@@ -125,7 +130,8 @@ OutlierResult removeStatisticalOutliers(const MergedCloud& cloud, const Statisti
     sq += d * d;
   }
   mean /= static_cast<double>(n);
-  const double variance = std::max(0.0, (sq - static_cast<double>(n) * mean * mean) / static_cast<double>(n - 1));
+  const double variance =
+      std::max(0.0, (sq - static_cast<double>(n) * mean * mean) / static_cast<double>(n - 1));
   result.mean_distance_m = mean;
   result.threshold_m = mean + params.std_multiplier * std::sqrt(variance);
   for (std::size_t j = 0; j < n; ++j) {
@@ -141,14 +147,16 @@ OutlierResult removeRadiusOutliers(const MergedCloud& cloud, const RadiusOutlier
   std::vector<std::uint8_t> keep(cloud.points_base.size(), 0);
   if (!(params.radius_m > 0) || finite.empty()) {
     for (std::size_t i : finite) keep[i] = 1;
-    if (!(params.radius_m > 0)) result.warnings.push_back("radius outliers: radius <= 0; nothing removed");
+    if (!(params.radius_m > 0))
+      result.warnings.push_back("radius outliers: radius <= 0; nothing removed");
     return finish(cloud, std::move(keep), std::move(result));
   }
   const auto radius = static_cast<float>(params.radius_m);
   const PointGrid grid(cloud.points_base, radius);
   const int needed = std::max(0, params.min_neighbours);
   for (std::size_t i : finite) {
-    if (grid.countWithin(cloud.points_base[i], radius, needed, static_cast<int>(i)) >= needed) keep[i] = 1;
+    if (grid.countWithin(cloud.points_base[i], radius, needed, static_cast<int>(i)) >= needed)
+      keep[i] = 1;
   }
   return finish(cloud, std::move(keep), std::move(result));
 }

@@ -19,6 +19,16 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+/// Width of a blade cross-section from its samples' positions across it (sorted): the
+/// 10th to 90th percentile range of samples spread evenly over the width is 0.8 of it, and
+/// unlike the full range it ignores the few edge samples a mixed pixel placed outside.
+double spanEstimate(const std::vector<double>& u) {
+  if (u.size() < 8) return u.back() - u.front();
+  const auto at = [&](double f) { return u[static_cast<std::size_t>(f * static_cast<double>(u.size() - 1) + 0.5)]; };
+  constexpr double lo = 0.1, sc = 0.8;
+  return (at(1 - lo) - at(lo)) / sc;
+}
+
 /// Width profile along the skeleton: in each slice, the extent of the points across the
 /// skeleton along their main lateral direction.
 struct WidthProfile {
@@ -43,12 +53,10 @@ WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::ve
     for (const auto& o : offsets[b]) cov += o * o.transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
     const Eigen::Vector3d across = es.eigenvectors().col(2);
-    double lo = 0, hi = 0;
-    for (const auto& o : offsets[b]) {
-      lo = std::min(lo, o.dot(across));
-      hi = std::max(hi, o.dot(across));
-    }
-    w[b] = hi - lo;
+    std::vector<double> u;
+    for (const auto& o : offsets[b]) u.push_back(o.dot(across));
+    std::sort(u.begin(), u.end());
+    w[b] = spanEstimate(u);
   }
   // Widest slice after a 3-slice median, so one stray point does not set the width.
   for (int b = 0; b < bins; ++b) {
@@ -235,7 +243,17 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     } else {
       hint.stem = seg.stem;
     }
-    auto skel = fitLeafSkeleton(lp, hint, params.skeleton, rays.points_base.empty() ? nullptr : &rays);
+    const RaySamples* ray_ptr = rays.points_base.empty() ? nullptr : &rays;
+    // Reuse the midrib the segmentation traced when it traced it the same way.
+    Result<LeafSkeleton> skel = makeError(ErrorCode::InvalidInput, "not traced");
+    if (leaf.midrib_base.size() >= 2 && !hint.anchor_base && params.skeleton.method == SkeletonMethod::Geodesic) {
+      LeafMidrib midrib;
+      midrib.polyline_base = leaf.midrib_base;
+      midrib.points_used = leaf.points.size();
+      skel = completeLeafSkeleton(midrib, hint, params.skeleton, ray_ptr);
+    } else {
+      skel = fitLeafSkeleton(lp, hint, params.skeleton, ray_ptr);
+    }
     if (!skel) {
       traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no skeleton (" + skel.error().message +
                                 "); its length, width, area and angles are null");

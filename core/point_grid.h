@@ -31,31 +31,43 @@ class PointGrid {
 
   /// Index of the point nearest to `query` within `max_distance_m`, other than `exclude`;
   /// -1 if there is none. `sq_distance` receives its squared distance.
-  int nearest(const Eigen::Vector3f& query, float max_distance_m, float& sq_distance, int exclude = -1) const;
+  int nearest(const Eigen::Vector3f& query, float max_distance_m, float& sq_distance,
+              int exclude = -1) const;
 
   /// The k points nearest to `query` other than `exclude`, nearest first, into `out`
   /// (fewer when the set has fewer).
-  void kNearest(const Eigen::Vector3f& query, int k, int exclude, std::vector<Neighbour>& out) const;
+  void kNearest(const Eigen::Vector3f& query, int k, int exclude,
+                std::vector<Neighbour>& out) const;
 
   /// Indices of the points within `radius_m` of `query` (inclusive), in no particular order.
   void within(const Eigen::Vector3f& query, float radius_m, std::vector<int>& out) const;
 
   /// How many points other than `exclude` lie within `radius_m` of `query`, counting at most
   /// to `stop_at` (the search ends there).
-  int countWithin(const Eigen::Vector3f& query, float radius_m, int stop_at, int exclude = -1) const;
+  int countWithin(const Eigen::Vector3f& query, float radius_m, int stop_at,
+                  int exclude = -1) const;
 
  private:
   Eigen::Array3i cellOf(const Eigen::Vector3f& p) const;
+  /// The last shell a search within `radius_m` must visit.
+  int lastRing(float radius_m) const;
   std::size_t column(int x, int y) const;
   /// Calls f(index) for every point in the cells at Chebyshev distance `ring` from `centre`;
   /// false when the ring lies wholly outside the occupied cells.
   template <class F>
   bool visitRing(const Eigen::Array3i& centre, int ring, F&& f) const;
+  /// Offers the points shell by shell up to `last_ring` until done(reach) says the shells so
+  /// far (reaching `reach` metres) settle the query; where that gets dearer than checking
+  /// every point, calls reset() and offers all points instead.
+  template <class Reset, class F, class Done>
+  void search(const Eigen::Vector3f& query, int last_ring, Reset&& reset, F&& offer,
+              Done&& done) const;
 
   const std::vector<Eigen::Vector3f>& points_;
   float cell_;
   float inv_cell_;
-  Eigen::Array3i lo_ = Eigen::Array3i::Zero(), hi_ = Eigen::Array3i::Constant(-1);  ///< occupied cells
+  Eigen::Array3i lo_ = Eigen::Array3i::Zero(),
+                 hi_ = Eigen::Array3i::Constant(-1);  ///< occupied cells
   int columns_y_ = 0;
   std::vector<int> column_start_;  ///< per column, its first occupied cell; +1 end
   std::vector<int> cell_z_;        ///< per occupied cell (by column, then z), its z

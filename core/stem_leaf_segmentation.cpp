@@ -6,16 +6,13 @@
 #include <cmath>
 #include <numeric>
 #include <tuple>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
-#include <string>
 
 #include <Eigen/Eigenvalues>
 
 #include "core/euclidean_clusters.h"
 #include "core/geodesic_branches.h"
-#include "core/neighbour_grid.h"
+#include "core/point_grid.h"
 #include "core/types.h"
 
 namespace phenoarm::core {
@@ -49,11 +46,11 @@ void finishLabels(const std::vector<Eigen::Vector3f>& pts, const std::vector<cha
   }
   if (lab_pts.empty()) return;
   constexpr float kReach = 0.01f;
-  const NeighbourGrid grid(lab_pts, kReach);
+  const PointGrid grid(lab_pts, kReach);
   std::vector<int> nb;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (is_trusted[i] || !pts[i].allFinite() || pts[i].z() < out.soil_height_m) continue;
-    grid.radiusSearch(pts[i], kReach, nb);
+    grid.within(pts[i], kReach, nb);
     float best = 1e9f;
     for (int j : nb) {
       const float d = (lab_pts[static_cast<std::size_t>(j)] - pts[i]).squaredNorm();
@@ -74,9 +71,9 @@ void orderLeaves(StemLeafSegmentation& out) {
 }
 
 void clusterAllAsLeaves(const std::vector<Eigen::Vector3f>& pts, const Indices& subset, const SegmentationParams& p,
-                        StemLeafSegmentation& out) {
+                        std::size_t min_points, StemLeafSegmentation& out) {
   for (Indices& cl : euclideanClusters(pts, subset, p.cluster_tolerance_m)) {
-    if (cl.size() < p.min_leaf_points) continue;
+    if (cl.size() < min_points) continue;
     SegmentedLeaf leaf;
     double best = 1e9;
     for (std::size_t i : cl) {
@@ -128,7 +125,7 @@ void segmentThesis(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   if (out.stem_points.size() < 3) {
     out.warnings.push_back("thesis segmentation: no stem column found in the density histograms");
     out.stem_points.clear();
-    clusterAllAsLeaves(pts, trusted, p, out);
+    clusterAllAsLeaves(pts, trusted, p, p.thesis_min_cluster_points, out);
     return;
   }
   StemAxis axis;
@@ -145,7 +142,7 @@ void segmentThesis(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   axis.radius_m = std::max(p.trunk.min_radius_m, median(r));
   out.stem = axis;
   out.stem_top_z = top;
-  clusterAllAsLeaves(pts, rest, p, out);
+  clusterAllAsLeaves(pts, rest, p, p.thesis_min_cluster_points, out);
 }
 
 /// Weight of height against distance from the trunk when choosing where a cluster touches
@@ -164,16 +161,12 @@ std::vector<double> contactScore(const std::vector<Eigen::Vector3f>& pts, const 
   return s;
 }
 
-std::size_t lowestContact(const std::vector<Eigen::Vector3f>& pts, const Indices& cluster, const StemTrunk& trunk) {
-  const std::vector<double> s = contactScore(pts, cluster, trunk);
-  return cluster[static_cast<std::size_t>(std::min_element(s.begin(), s.end()) - s.begin())];
-}
 
 /// A leaf cluster around the trunk, with where and how it leaves the stem.
 struct Candidate {
   Indices points;
+  LeafMidrib midrib;
   Eigen::Vector3d base = Eigen::Vector3d::Zero();
-  Eigen::Vector3d contact = Eigen::Vector3d::Zero();
   double first_elevation = 0;  ///< of the skeleton's first 15 mm
   double chord_elevation = 0;  ///< of the base-to-tip chord
   double nearest = 0;          ///< smallest horizontal distance from the trace
@@ -211,11 +204,11 @@ void mergeFragments(const std::vector<Eigen::Vector3f>& pts, const StemTrunk& tr
   // The smallest admissible gap between each pair of clusters, one of them a fragment.
   std::map<std::pair<std::size_t, std::size_t>, double> gaps;
   const auto gap = static_cast<float>(p.fragment_gap_m);
-  const NeighbourGrid grid(all, gap);
+  const PointGrid grid(all, gap);
   std::vector<int> nb;
   for (std::size_t k = 0; k < all.size(); ++k) {
     if (!isFragment(owner[k])) continue;
-    grid.radiusSearch(all[k], gap, nb);
+    grid.within(all[k], gap, nb);
     for (int j : nb) {
       const auto jj = static_cast<std::size_t>(j);
       if (owner[jj] == owner[k]) continue;
@@ -255,30 +248,31 @@ void mergeFragments(const std::vector<Eigen::Vector3f>& pts, const StemTrunk& tr
   }
 }
 
-/// Roots the candidate at the stem: its skeleton's base (extended to the stem surface) and
-/// the elevations that tell a collared leaf from the whorl leaning out of the trunk.
-void rootCandidate(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis, const StemTrunk& trunk,
-                   const SegmentationParams& p, Candidate& c) {
+/// Traces the candidate's midrib once (rooted against the first axis); rootCandidate then
+/// completes it against each axis.
+void traceCandidate(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis, const SegmentationParams& p,
+                    Candidate& c) {
   std::vector<Eigen::Vector3f> lp;
   lp.reserve(c.points.size());
   for (std::size_t i : c.points) lp.push_back(pts[i]);
   LeafBaseHint hint;
   hint.stem = axis;
-  c.contact = pts[lowestContact(pts, c.points, trunk)].cast<double>();
-  if (std::getenv("ROOT_CONTACT")) hint.root_base = c.contact;
-  LeafSkeletonParams sp = p.skeleton;
-  sp.max_tip_extension_m = 0;
-  const auto skel = fitLeafSkeleton(lp, hint, sp);
-  if (!skel) {
+  auto midrib = traceLeafMidrib(lp, hint, p.skeleton);
+  if (midrib) c.midrib = std::move(*midrib);
+}
+
+/// Roots the candidate at the stem: its skeleton's base (extended to the stem surface) and
+/// the elevations that tell a collared leaf from the whorl leaning out of the trunk.
+void rootCandidate(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis, const SegmentationParams& p,
+                   Candidate& c) {
+  if (c.midrib.polyline_base.size() < 2) {
     c.base = pts[c.points.front()].cast<double>();
     return;
   }
-  const std::vector<Eigen::Vector3d>& poly = skel->polyline_base;
-  if (std::getenv("SK_DEBUG") && c.points.size() > 300) {
-    std::fprintf(stderr, "skel n %zu root z %.3f d %.4f ext %.3f:", c.points.size(), hint.root_base->z() - axis.point_base.z(), axis.distance(*hint.root_base), skel->base_extension_m);
-    for (std::size_t k = 0; k < poly.size() && k < 12; ++k) std::fprintf(stderr, " (%.3f %.4f)", poly[k].z() - axis.point_base.z(), axis.distance(poly[k]));
-    std::fprintf(stderr, "\n");
-  }
+  LeafBaseHint hint;
+  hint.stem = axis;
+  const LeafSkeleton skel = completeLeafSkeleton(c.midrib, hint, p.skeleton);
+  const std::vector<Eigen::Vector3d>& poly = skel.polyline_base;
   c.base = poly.front();
   const auto elevation = [](const Eigen::Vector3d& d) { return std::atan2(d.z(), d.head<2>().norm()); };
   c.first_elevation = elevation(pointAtArc(poly, 0.015) - poly.front());
@@ -297,7 +291,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   if (ransac) trunk = traceStemTrunk(pts, trusted, *ransac, p.trunk);
   if (!ransac || trunk.z.size() < 3) {
     out.warnings.push_back("robust segmentation: no near-vertical stem found; all points clustered as leaves");
-    clusterAllAsLeaves(pts, trusted, p, out);
+    clusterAllAsLeaves(pts, trusted, p, p.min_detached_leaf_points, out);
     return;
   }
   Indices column, rest;
@@ -314,9 +308,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     std::vector<Eigen::Vector3f> cp;
     for (std::size_t i : cl) cp.push_back(pts[i]);
     const std::vector<double> rd = contactScore(pts, cl, trunk);
-    const auto parts = splitGeodesicBranches(cp, rd, p.branches);
-    if (std::getenv("SEG_DEBUG")) std::fprintf(stderr, "  split %zu -> %zu parts\n", cl.size(), parts.size());
-    for (const auto& part : parts) {
+    for (const auto& part : splitGeodesicBranches(cp, rd, p.branches)) {
       Indices sub;
       for (std::size_t k : part) sub.push_back(cl[k]);
       clusters.push_back(std::move(sub));
@@ -354,11 +346,12 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   }
   std::optional<StemAxis> axis = fitStemAxis(pts, low, trunk, trunk.z.front(), lower, soil, p.trunk);
   if (!axis) axis = ransac;
+  for (Candidate& c : cands) traceCandidate(pts, *axis, p, c);
   double top_collar = -1e9;
   for (int pass = 0; pass < 2; ++pass) {
     top_collar = -1e9;
     for (Candidate& c : cands) {
-      rootCandidate(pts, *axis, trunk, p, c);
+      rootCandidate(pts, *axis, p, c);
       if (!c.steep && c.nearest <= trunk.radius + p.max_attach_gap_m && c.reach - trunk.radius >= p.min_collar_reach_m) {
         top_collar = std::max(top_collar, c.base.z());
       }
@@ -378,16 +371,6 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     if (refit->radius_m <= p.trunk.min_radius_m) refit->radius_m = axis->radius_m;
     axis = refit;
   }
-  if (std::getenv("SEG_DEBUG")) {
-    std::fprintf(stderr, "trunk %zu nodes z %.3f..%.3f r %.4f axis r %.4f top_collar %.3f\n", trunk.z.size(), trunk.z.front() - soil, trunk.z.back() - soil, trunk.radius, axis->radius_m, top_collar - soil);
-    std::vector<std::uint32_t> tl;
-    if (FILE* f = std::fopen("/tmp/seg_labels.bin", "rb")) { tl.resize(pts.size()); if (std::fread(tl.data(), 4, pts.size(), f) != pts.size()) tl.clear(); std::fclose(f); }
-    for (const Candidate& c : cands) {
-      std::map<std::uint32_t, int> comp; for (std::size_t i : c.points) if (!tl.empty()) comp[tl[i]]++;
-      std::string cs; for (auto [l, n] : comp) cs += " " + std::to_string(l) + ":" + std::to_string(n);
-      std::fprintf(stderr, "  cand n %zu reach %.3f elev %.2f/%.2f base z %.3f nearest %.4f steep %d {%s}\n", c.points.size(), c.reach, c.first_elevation, c.chord_elevation, c.base.z() - soil, c.nearest, c.steep, cs.c_str());
-    }
-  }
   out.stem = axis;
   if (top_collar < soil) {
     top_collar = trunk.z.back();
@@ -404,10 +387,22 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   }
   constexpr double kCollarToleranceM = 0.01;
   constexpr double kAboveCollarM = 0.015;
+  // The trunk followed the first axis; against the final one, leaf points hugging the stem
+  // below the top collar are stem.
+  const double stem_reach = axis->radius_m + p.trunk.margin_m;
   for (Candidate& c : cands) {
+    Indices keep;
+    for (std::size_t i : c.points) {
+      const bool stem = pts[i].z() <= top_collar && axis->distance(pts[i].cast<double>()) <= stem_reach;
+      (stem ? out.stem_points : keep).push_back(i);
+    }
+    c.points.swap(keep);
+  }
+  for (Candidate& c : cands) {
+    if (c.points.empty()) continue;
     // A steep cluster from at or above the top collar is the whorl leaning out of the trunk;
-    // below it, a steeply rising collared leaf.
-    // No collared leaf grows above the top collar: anything attached higher is the whorl.
+    // below it, a steeply rising collared leaf. No collared leaf grows above the top collar:
+    // anything attached higher is the whorl.
     const bool above = c.base.z() > top_collar + kAboveCollarM && c.nearest <= trunk.radius + p.max_attach_gap_m;
     if ((c.steep && c.base.z() >= top_collar - kCollarToleranceM) || above) {
       whorl.points.insert(whorl.points.end(), c.points.begin(), c.points.end());
@@ -416,7 +411,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     SegmentedLeaf leaf;
     leaf.points = std::move(c.points);
     leaf.base_base = c.base;
-    leaf.contact_base = c.contact;
+    leaf.midrib_base = std::move(c.midrib.polyline_base);
     out.leaves.push_back(std::move(leaf));
   }
   if (whorl.points.size() >= p.min_leaf_points) out.leaves.push_back(std::move(whorl));

@@ -47,6 +47,7 @@ struct SegmentationParams {
   // Thesis method.
   double thesis_bin_m = 0.004;              ///< histogram bin along each horizontal axis
   double thesis_stem_half_width_m = 0.008;  ///< the stem column: this far around the peak
+  std::size_t thesis_min_cluster_points = 25;  ///< smaller Euclidean clusters are noise
 
   // Robust method.
   StemTrunkParams trunk;
@@ -79,8 +80,10 @@ struct SegmentedLeaf {
   std::vector<std::size_t> points;  ///< indices into the input cloud (trusted points only)
   bool whorl = false;             ///< the unfolding top leaf, leaving the stem along its axis
   Eigen::Vector3d base_base = Eigen::Vector3d::Zero();  ///< estimated collar (see Robust)
-  /// Robust: the leaf's lowest contact with the stem column (the collar is a little lower).
-  Eigen::Vector3d contact_base = Eigen::Vector3d::Zero();
+  /// Robust: the midrib traced through the leaf's points (traceLeafMidrib with
+  /// SegmentationParams::skeleton), before cutting at the stem and completing base and tip;
+  /// empty for the whorl and in the thesis method (measurePlantTraits traces those).
+  std::vector<Eigen::Vector3d> midrib_base;
 };
 
 /// What segmentStemLeaves found, per input point and per organ.

@@ -32,7 +32,7 @@ constexpr double kMinOverlapKept = 0.97;
 constexpr float kGridCellM = 0.005f;
 
 /// One view's confident points with unit normals (least-spread direction of the neighbours
-/// within the normal radius; zero where there are too few) and its search grid.
+/// within the normal radius; zero where there are too few) and the sample ICP works on.
 struct ViewSet {
   std::vector<Eigen::Vector3f> points;
   std::vector<Eigen::Vector3d> normals;
@@ -52,7 +52,8 @@ ViewSet viewSet(const MergedCloud& cloud, int view, const IcpParams& params) {
   const double normal_radius = params.normal_radius_m;
   const float min_confidence = params.min_confidence;
   ViewSet set;
-  const bool use_confidence = cloud.confidence.size() == cloud.points_base.size() && min_confidence > 0;
+  const bool use_confidence =
+      cloud.confidence.size() == cloud.points_base.size() && min_confidence > 0;
   for (std::size_t i = 0; i < cloud.points_base.size(); ++i) {
     if (use_confidence && cloud.confidence[i] < min_confidence) continue;
     if (cloud.view_index[i] == view && cloud.points_base[i].allFinite()) {
@@ -81,7 +82,8 @@ ViewSet viewSet(const MergedCloud& cloud, int view, const IcpParams& params) {
   // order in which a fixture was built and keep one surface only.
   const std::size_t keep = std::max<std::size_t>(params.max_icp_points, 1);
   for (std::size_t i = 0; i < set.points.size(); ++i) {
-    if (set.points.size() <= keep || mixIndex(i) % set.points.size() < keep) set.sample.push_back(i);
+    if (set.points.size() <= keep || mixIndex(i) % set.points.size() < keep)
+      set.sample.push_back(i);
   }
   return set;
 }
@@ -93,7 +95,8 @@ struct Overlap {
 
 double median(std::vector<double> values) {
   if (values.empty()) return 0.0;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2),
+                   values.end());
   return values[values.size() / 2];
 }
 
@@ -102,7 +105,8 @@ Overlap overlap(const ViewSet& view, const Pose& T, const PointGrid& ref_grid, d
   const Eigen::Affine3f Tf = T.cast<float>();
   for (std::size_t i : view.sample) {
     float sq = 0;
-    if (ref_grid.nearest(Tf * view.points[i], static_cast<float>(cap), sq) >= 0) o.distances.push_back(std::sqrt(static_cast<double>(sq)));
+    if (ref_grid.nearest(Tf * view.points[i], static_cast<float>(cap), sq) >= 0)
+      o.distances.push_back(std::sqrt(static_cast<double>(sq)));
   }
   o.median_m = median(o.distances);
   return o;
@@ -111,9 +115,9 @@ Overlap overlap(const ViewSet& view, const Pose& T, const PointGrid& ref_grid, d
 /// ICP of `view` against the reference; fills T_icp, iterations, converged, fitness, rmse.
 /// Pairs are the nearest reference point within max_correspondence_m whose normal agrees
 /// with the view point's (so the far side of a stem is not pulled onto its near side),
-/// trimmed at 3 robust sigma of the residuals of that iteration.
-void runIcp(const ViewSet& view, const ViewSet& ref, const PointGrid& ref_grid, const IcpParams& params,
-            ViewCorrection& out) {
+/// trimmed at 3 robust sigma of the residuals of that iteration (never below kMinTrimM).
+void runIcp(const ViewSet& view, const ViewSet& ref, const PointGrid& ref_grid,
+            const IcpParams& params, ViewCorrection& out) {
   const bool to_plane = params.method == IcpMethod::PointToPlane;
   const double min_cos = std::cos(kMaxNormalAngleRad);
   // Increments are solved about the reference's centroid, so rotation and translation are
@@ -153,7 +157,8 @@ void runIcp(const ViewSet& view, const ViewSet& ref, const PointGrid& ref_grid, 
     gate = std::min(params.max_correspondence_m, std::max(trim, 2.0 * kMinTrimM));
     Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
-    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(pairs.size())), dst(3, static_cast<Eigen::Index>(pairs.size()));
+    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(pairs.size())),
+        dst(3, static_cast<Eigen::Index>(pairs.size()));
     used = 0;
     sum_sq = 0;
     for (const Pair& pair : pairs) {
@@ -180,8 +185,10 @@ void runIcp(const ViewSet& view, const ViewSet& ref, const PointGrid& ref_grid, 
       Eigen::Matrix<double, 6, 1> acc;
       acc << turned.angle() * turned.axis(), T * c - c;
       Eigen::Matrix<double, 6, 1> prior;
-      prior << Eigen::Vector3d::Constant(sigma2 / (params.prior_rotation_rad * params.prior_rotation_rad)),
-          Eigen::Vector3d::Constant(sigma2 / (params.prior_translation_m * params.prior_translation_m));
+      prior << Eigen::Vector3d::Constant(sigma2 /
+                                         (params.prior_rotation_rad * params.prior_rotation_rad)),
+          Eigen::Vector3d::Constant(sigma2 /
+                                    (params.prior_translation_m * params.prior_translation_m));
       A += prior.asDiagonal();
       b -= prior.cwiseProduct(acc);
       const Eigen::Matrix<double, 6, 1> x = A.ldlt().solve(b);
@@ -215,7 +222,8 @@ MergedCloud applyViewCorrections(const MergedCloud& cloud, const std::vector<Pos
   MergedCloud out = cloud;
   for (std::size_t i = 0; i < out.points_base.size() && i < out.view_index.size(); ++i) {
     const std::size_t v = out.view_index[i];
-    if (v < corrections.size()) out.points_base[i] = corrections[v].cast<float>() * out.points_base[i];
+    if (v < corrections.size())
+      out.points_base[i] = corrections[v].cast<float>() * out.points_base[i];
   }
   return out;
 }
@@ -224,20 +232,24 @@ IcpResult refineViewsIcp(const MergedCloud& cloud, const IcpParams& params) {
   IcpResult result;
   result.cloud = cloud;
   if (cloud.view_index.size() != cloud.points_base.size()) {
-    if (!cloud.points_base.empty()) result.warnings.push_back("icp: the cloud has no view indices; nothing aligned");
+    if (!cloud.points_base.empty())
+      result.warnings.push_back("icp: the cloud has no view indices; nothing aligned");
     return result;
   }
   const std::set<int> present(cloud.view_index.begin(), cloud.view_index.end());
-  result.corrections.assign(present.empty() ? 0 : static_cast<std::size_t>(*present.rbegin()) + 1, Pose::Identity());
+  result.corrections.assign(present.empty() ? 0 : static_cast<std::size_t>(*present.rbegin()) + 1,
+                            Pose::Identity());
   if (present.size() < 2) {
     result.warnings.push_back("icp: fewer than two views with points; nothing aligned");
     return result;
   }
   int reference = params.reference_view;
-  if (reference < 0) reference = *std::next(present.begin(), static_cast<std::ptrdiff_t>(present.size() / 2));
+  if (reference < 0)
+    reference = *std::next(present.begin(), static_cast<std::ptrdiff_t>(present.size() / 2));
   result.reference_view = reference;
   if (!present.count(reference)) {
-    result.warnings.push_back("icp: reference view " + std::to_string(reference) + " has no points; nothing aligned");
+    result.warnings.push_back("icp: reference view " + std::to_string(reference) +
+                              " has no points; nothing aligned");
     return result;
   }
 
@@ -257,8 +269,9 @@ IcpResult refineViewsIcp(const MergedCloud& cloud, const IcpParams& params) {
     const std::vector<double>* kept = &before.distances;
     Overlap after;
     if (before.distances.size() < params.min_overlap_points) {
-      result.warnings.push_back("icp: view " + std::to_string(v) + " overlaps the reference in only " +
-                                std::to_string(before.distances.size()) + " points; left as the arm placed it");
+      result.warnings.push_back(
+          "icp: view " + std::to_string(v) + " overlaps the reference in only " +
+          std::to_string(before.distances.size()) + " points; left as the arm placed it");
     } else {
       runIcp(view, ref, ref_grid, params, vc);
       after = overlap(view, vc.T_icp, ref_grid, cap);
@@ -266,12 +279,17 @@ IcpResult refineViewsIcp(const MergedCloud& cloud, const IcpParams& params) {
       vc.overlap_after = after.distances.size();
       const double angle = Eigen::AngleAxisd(vc.T_icp.linear()).angle();
       const double shift = (vc.T_icp * view.centroid - view.centroid).norm();
-      const bool plausible = angle <= params.max_correction_rotation_rad && shift <= params.max_correction_translation_m;
+      const bool plausible = angle <= params.max_correction_rotation_rad &&
+                             shift <= params.max_correction_translation_m;
       if (!plausible) {
-        result.warnings.push_back("icp: view " + std::to_string(v) + " would move implausibly far; left as the arm placed it");
+        result.warnings.push_back("icp: view " + std::to_string(v) +
+                                  " would move implausibly far; left as the arm placed it");
       }
-      vc.accepted = plausible && static_cast<double>(vc.overlap_after) >= kMinOverlapKept * static_cast<double>(vc.overlap_before) &&
-                    vc.metric_after_m < (1.0 - params.min_relative_improvement) * vc.metric_before_m;
+      vc.accepted =
+          plausible &&
+          static_cast<double>(vc.overlap_after) >=
+              kMinOverlapKept * static_cast<double>(vc.overlap_before) &&
+          vc.metric_after_m < (1.0 - params.min_relative_improvement) * vc.metric_before_m;
       if (vc.accepted) {
         vc.T_refined_original = vc.T_icp;
         kept = &after.distances;
@@ -290,9 +308,11 @@ IcpResult refineViewsIcp(const MergedCloud& cloud, const IcpParams& params) {
       vc.T_refined_original = Pose::Identity();
     }
     result.metric_after_m = result.metric_before_m;
-    result.warnings.push_back("icp: the corrections did not improve the merged overlap; arm poses kept");
+    result.warnings.push_back(
+        "icp: the corrections did not improve the merged overlap; arm poses kept");
   }
-  for (const auto& vc : result.views) result.corrections[static_cast<std::size_t>(vc.view)] = vc.T_refined_original;
+  for (const auto& vc : result.views)
+    result.corrections[static_cast<std::size_t>(vc.view)] = vc.T_refined_original;
   result.cloud = applyViewCorrections(cloud, result.corrections);
   return result;
 }

@@ -37,7 +37,7 @@ struct IcpParams {
   /// The rotation prior is the tighter: left free, the noisy overlap of thin leaves turns a
   /// side view by 1-7 degrees about the vertical even from the exact pose (simulated V2-V5
   /// plants, SR4000 noise); at 0.5 degrees such drift stays under ~2 mm while a 5 mm,
-  /// 1 degree pose error is still cut to about a third.
+  /// 1 degree pose error is still cut to about 40 %.
   double prior_translation_m = 0.005;
   double prior_rotation_rad = 0.0087;  ///< about 0.5 degrees
   /// Radius of the plane fits giving each point's normal (ICP pairs need agreeing normals):
@@ -96,14 +96,15 @@ struct IcpResult {
 };
 
 /// Refines the arm's view poses: each view is aligned to the reference view by ICP
-/// (Besl & McKay 1992; point-to-plane after Chen & Medioni 1992, linearised), and a
-/// correction is kept only when it improves the view's nearest-neighbour overlap metric
-/// without shrinking its overlap and stays within the plausible bounds; if the pooled
-/// metric would still get worse, every correction is dropped. So the result is never worse
-/// than the arm poses alone. Run it on a cloud with structure in all directions (e.g. the
-/// crop box with the pot, CropResult::in_box) and apply the corrections to others with
-/// applyViewCorrections. Needs view_index. Fewer than two views, an unknown reference or
-/// too little overlap give identity corrections with a warning. Re-entrant.
+/// (Besl & McKay 1992; point-to-plane after Chen & Medioni 1992, linearised, with the arm's
+/// pose as a prior, where the classic method has none), and a correction is kept only when
+/// it lowers the view's nearest-neighbour overlap metric by min_relative_improvement,
+/// shrinks its overlap by at most 3 % and stays within the plausible bounds; if the pooled
+/// metric would still get worse, every correction is dropped. So the merge is never worse,
+/// by that metric, than the arm poses alone. Run it on a cloud with structure in all
+/// directions (e.g. the crop box with the pot, CropResult::in_box) and apply the corrections
+/// to others with applyViewCorrections. Needs view_index. Fewer than two views, an unknown
+/// reference or too little overlap give identity corrections with a warning. Re-entrant.
 IcpResult refineViewsIcp(const MergedCloud& cloud, const IcpParams& params = {});
 
 /// `cloud` with each point moved by corrections[view_index] (views without an entry stay).

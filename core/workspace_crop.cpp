@@ -71,7 +71,8 @@ HeightPlane fitHeightPlane(const std::vector<Eigen::Vector3d>& points) {
 }
 
 /// Kasa's algebraic circle fit; false when degenerate.
-bool fitCircle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& centre, double& radius) {
+bool fitCircle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& centre,
+               double& radius) {
   if (points.size() < 3) return false;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& p : points) mean += p;
@@ -93,10 +94,13 @@ bool fitCircle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& cent
   return true;
 }
 
-Eigen::Vector2d xyOf(const Eigen::Vector3f& p) { return {p.x(), p.y()}; }
+Eigen::Vector2d xyOf(const Eigen::Vector3f& p) {
+  return {p.x(), p.y()};
+}
 
 /// Median x and y of the points at `indices` (each coordinate separately).
-Eigen::Vector2d medianXy(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::size_t>& indices) {
+Eigen::Vector2d medianXy(const std::vector<Eigen::Vector3f>& pts,
+                         const std::vector<std::size_t>& indices) {
   std::vector<double> xs, ys;
   for (std::size_t i : indices) {
     xs.push_back(pts[i].x());
@@ -107,7 +111,8 @@ Eigen::Vector2d medianXy(const std::vector<Eigen::Vector3f>& pts, const std::vec
 
 /// The points of `indices` confident enough to fit models to; all of them when fewer than
 /// a third pass (a sensor without confidence, or one that reads low everywhere).
-std::vector<std::size_t> confidentPoints(const MergedCloud& cloud, const std::vector<std::size_t>& indices,
+std::vector<std::size_t> confidentPoints(const MergedCloud& cloud,
+                                         const std::vector<std::size_t>& indices,
                                          float min_confidence) {
   if (cloud.confidence.size() != cloud.points_base.size() || min_confidence <= 0) return indices;
   std::vector<std::size_t> confident;
@@ -126,8 +131,9 @@ struct SoilFit {
   std::vector<std::size_t> inliers;
 };
 
-SoilFit findSoil(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::size_t>& candidates,
-                 double z_low, const CropParams& params) {
+SoilFit findSoil(const std::vector<Eigen::Vector3f>& pts,
+                 const std::vector<std::size_t>& candidates, double z_low,
+                 const CropParams& params) {
   SoilFit fit;
   const double bin = std::max(params.soil_bin_m, 1e-4);
   const int bins = std::max(1, static_cast<int>(std::ceil(params.soil_search_height_m / bin)));
@@ -200,7 +206,9 @@ void refitSoil(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::s
     std::vector<Eigen::Vector3d> xyz;
     for (std::size_t i : candidates) {
       const double r = (xyOf(pts[i]) - axis).norm();
-      if (r < min_r || r > max_r || std::abs(pts[i].z() - soil.plane.at(pts[i])) > 2.5 * soil.noise_m) continue;
+      if (r < min_r || r > max_r ||
+          std::abs(pts[i].z() - soil.plane.at(pts[i])) > 2.5 * soil.noise_m)
+        continue;
       inliers.push_back(i);
       xyz.push_back(pts[i].cast<double>());
     }
@@ -230,7 +238,8 @@ PotFit findPot(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::s
   };
   std::vector<std::size_t> band;
   for (std::size_t i : candidates) {
-    if (inBand(pts[i]) && (xyOf(pts[i]) - centre).norm() < params.max_pot_radius_m) band.push_back(i);
+    if (inBand(pts[i]) && (xyOf(pts[i]) - centre).norm() < params.max_pot_radius_m)
+      band.push_back(i);
   }
   // The rim's outer edge is seen from above all round, while the pot's outer wall shows on
   // the cameras' side only and its inner wall on the far side: so each angular sector's
@@ -243,7 +252,8 @@ PotFit findPot(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::s
     std::vector<std::vector<double>> sectors(kPotSectors);
     for (std::size_t i : band) {
       const Eigen::Vector2d d = xyOf(pts[i]) - centre;
-      const int s = static_cast<int>((std::atan2(d.y(), d.x()) + kPi) / (2 * kPi) * kPotSectors) % kPotSectors;
+      const int s = static_cast<int>((std::atan2(d.y(), d.x()) + kPi) / (2 * kPi) * kPotSectors) %
+                    kPotSectors;
       sectors[static_cast<std::size_t>(s)].push_back(d.norm());
     }
     std::vector<Eigen::Vector2d> edges;
@@ -267,8 +277,8 @@ PotFit findPot(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::s
     }
     Eigen::Vector2d c;
     double r = 0;
-    if (inliers.size() < kPotSectors / 3 || !fitCircle(inliers, c, r) || r > params.max_pot_radius_m ||
-        (c - centre).norm() > median_edge) {
+    if (inliers.size() < kPotSectors / 3 || !fitCircle(inliers, c, r) ||
+        r > params.max_pot_radius_m || (c - centre).norm() > median_edge) {
       return pot;
     }
     centre = c;
@@ -315,12 +325,14 @@ double findRim(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::s
 
 /// The stem axis just above the rim: the median position of the points there, then again
 /// of those near it, so leaves that reach the same height barely pull it. `axis` if too few.
-Eigen::Vector2d findStemXy(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::size_t>& candidates,
-                           const Eigen::Vector2d& axis, double cylinder, double base_z) {
+Eigen::Vector2d findStemXy(const std::vector<Eigen::Vector3f>& pts,
+                           const std::vector<std::size_t>& candidates, const Eigen::Vector2d& axis,
+                           double cylinder, double base_z) {
   std::vector<std::size_t> stem;
   for (std::size_t i : candidates) {
     const double dz = pts[i].z() - base_z;
-    if (dz > kStemSearchLowM && dz < kStemSearchHighM && (xyOf(pts[i]) - axis).norm() < cylinder) stem.push_back(i);
+    if (dz > kStemSearchLowM && dz < kStemSearchHighM && (xyOf(pts[i]) - axis).norm() < cylinder)
+      stem.push_back(i);
   }
   if (stem.size() < kMinStemPoints) return axis;
   Eigen::Vector2d xy = medianXy(pts, stem);
@@ -347,7 +359,8 @@ bool findWall(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::si
   if (candidates.size() < std::max<std::size_t>(params.wall_min_points, 2)) return false;
   const std::size_t stride = (candidates.size() + kWallSample - 1) / kWallSample;
   std::vector<Eigen::Vector2d> sample;
-  for (std::size_t k = 0; k < candidates.size(); k += stride) sample.push_back(xyOf(pts[candidates[k]]));
+  for (std::size_t k = 0; k < candidates.size(); k += stride)
+    sample.push_back(xyOf(pts[candidates[k]]));
   std::mt19937 rng(0x5eed);  // the engine's sequence is fixed by the standard
   std::size_t best_count = 0;
   Eigen::Vector2d n = Eigen::Vector2d::Zero();
@@ -386,9 +399,11 @@ bool findWall(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::si
     if (inliers.size() < params.wall_min_points) return false;
     mean /= static_cast<double>(inliers.size());
     Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-    for (std::size_t i : inliers) scatter += (xyOf(pts[i]) - mean) * (xyOf(pts[i]) - mean).transpose();
+    for (std::size_t i : inliers)
+      scatter += (xyOf(pts[i]) - mean) * (xyOf(pts[i]) - mean).transpose();
     // The normal is the direction of least spread.
-    Eigen::Vector2d refined = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(0);
+    Eigen::Vector2d refined =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(0);
     if (refined.dot(n) < 0) refined = -refined;
     n = refined;
     d = -n.dot(mean);
@@ -417,9 +432,76 @@ std::string formatMm(double metres) {
   return s.str();
 }
 
+/// Finds the soil and the pot among `candidates` (fitted to the confident points `fit`),
+/// fills the soil, pot and stem fields of `result` and marks in `remove` the pot and soil.
+void removePotAndSoil(const std::vector<Eigen::Vector3f>& pts,
+                      const std::vector<std::size_t>& candidates,
+                      const std::vector<std::size_t>& fit, double z_low, const CropParams& params,
+                      CropResult& result, std::vector<std::uint8_t>& remove) {
+  SoilFit soil = findSoil(pts, fit, z_low, params);
+  if (!soil.found) {
+    result.warnings.push_back(
+        "crop: no soil surface found in the lowest " + formatMm(params.soil_search_height_m) +
+        " of the crop box; heights cannot be referred to the soil and the pot "
+        "was not removed");
+    return;
+  }
+  result.soil_found = true;
+  const PotFit pot = findPot(pts, fit, soil, params);
+  Eigen::Vector2d axis = medianXy(pts, soil.inliers);
+  double cylinder = 0;
+  double top_z = 0;   // inside the cylinder, lower points are pot or soil
+  double base_z = 0;  // the stem is searched above this: the rim or the soil
+  if (pot.found) {
+    // 0.8: clear of the inner wall (pot wall 3 mm, rim lip 4 mm) by a few range sigmas.
+    refitSoil(pts, fit, pot.centre, params.stem_keep_radius_m, 0.8 * pot.radius, soil);
+    const double rim_z = findRim(pts, fit, soil, pot, params);
+    result.pot_found = true;
+    base_z = rim_z;
+    result.pot_center_xy = pot.centre;
+    result.pot_radius_m = pot.radius;
+    result.pot_rim_height_m = rim_z;
+    axis = pot.centre;
+    cylinder = pot.radius + params.pot_radius_margin_m;
+    top_z = rim_z + params.pot_top_margin_m;
+  } else {
+    // Without a rim, remove the soil disc only: its extent is that of the soil points.
+    std::vector<double> radii;
+    for (std::size_t i : soil.inliers) radii.push_back((xyOf(pts[i]) - axis).norm());
+    cylinder = quantile(radii, 0.98) + params.pot_radius_margin_m;
+    base_z = soil.plane.at(axis.x(), axis.y());
+    top_z = base_z + params.soil_margin_m;
+    result.warnings.push_back(
+        "crop: no pot rim found around the soil; only the soil surface was removed");
+  }
+  result.soil_height_m = soil.plane.at(axis.x(), axis.y());
+  result.soil_noise_m = soil.noise_m;
+  result.soil_tilt_rad = std::atan(std::hypot(soil.plane.a, soil.plane.b));
+  if (result.soil_tilt_rad > 5.0 * kPi / 180.0) {
+    result.warnings.push_back(
+        "crop: the soil surface is tilted by more than 5 degrees; heights are measured "
+        "from its height at the pot axis");
+  }
+
+  result.stem_xy = findStemXy(pts, fit, axis, cylinder, base_z);
+  for (std::size_t i : candidates) {
+    const Eigen::Vector3f& p = pts[i];
+    const Eigen::Vector2d xy = xyOf(p);
+    if ((xy - axis).norm() >= cylinder) continue;
+    const bool at_stem = (xy - result.stem_xy).norm() < params.stem_keep_radius_m;
+    const double cut = at_stem ? soil.plane.at(p) + params.stem_soil_margin_m
+                               : std::max(top_z, soil.plane.at(p) + params.soil_margin_m);
+    if (p.z() < cut) {
+      remove[i] = 1;
+      ++result.pot_soil_points;
+    }
+  }
+}
+
 }  // namespace
 
-CropResult cropToWorkspace(const MergedCloud& cloud, const Workspace& workspace, const CropParams& params) {
+CropResult cropToWorkspace(const MergedCloud& cloud, const Workspace& workspace,
+                           const CropParams& params) {
   CropResult result;
   result.soil_height_m = kNaN;
   const std::vector<Eigen::Vector3f>& pts = cloud.points_base;
@@ -432,8 +514,8 @@ CropResult cropToWorkspace(const MergedCloud& cloud, const Workspace& workspace,
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3f& p = pts[i];
     // Written so that NaN fails every test and lands outside.
-    if (p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y() && p.z() >= lo.z() &&
-        p.z() <= hi.z()) {
+    if (p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y() &&
+        p.z() >= lo.z() && p.z() <= hi.z()) {
       in_box.push_back(i);
     }
   }
@@ -441,10 +523,11 @@ CropResult cropToWorkspace(const MergedCloud& cloud, const Workspace& workspace,
   result.in_box = selectPoints(cloud, in_box);
   if (in_box.empty()) {
     result.plant = result.in_box;
-    result.warnings.push_back(pts.empty() ? "crop: the merged cloud is empty (no valid samples in any view)"
-                                          : "crop: no point lies inside the workspace crop box; check "
-                                            "workspace.crop_min_base/crop_max_base in session.json and "
-                                            "that the plant is in view");
+    result.warnings.push_back(pts.empty()
+                                  ? "crop: the merged cloud is empty (no valid samples in any view)"
+                                  : "crop: no point lies inside the workspace crop box; check "
+                                    "workspace.crop_min_base/crop_max_base in session.json and "
+                                    "that the plant is in view");
     return result;
   }
 
@@ -459,75 +542,26 @@ CropResult cropToWorkspace(const MergedCloud& cloud, const Workspace& workspace,
     }
   }
 
-  const std::vector<std::size_t> fit = confidentPoints(cloud, candidates, params.fit_min_confidence);
-  const double z_low = std::max<double>(lo.z(), table_top);
-  SoilFit soil = findSoil(pts, fit, z_low, params);
+  const std::vector<std::size_t> fit =
+      confidentPoints(cloud, candidates, params.fit_min_confidence);
   std::vector<std::uint8_t> remove(pts.size(), 0);
-  if (!soil.found) {
-    result.warnings.push_back("crop: no soil surface found in the lowest " + formatMm(params.soil_search_height_m) +
-                              " of the crop box; heights cannot be referred to the soil and the pot "
-                              "was not removed");
-  } else {
-    result.soil_found = true;
-    const PotFit pot = findPot(pts, fit, soil, params);
-    Eigen::Vector2d axis = medianXy(pts, soil.inliers);
-    double cylinder = 0;
-    double top_z = 0;  // inside the cylinder, lower points are pot or soil
-    double base_z = 0;  // the stem is searched above this: the rim or the soil
-    if (pot.found) {
-      // 0.8: clear of the inner wall (pot wall 3 mm, rim lip 4 mm) by a few range sigmas.
-      refitSoil(pts, fit, pot.centre, params.stem_keep_radius_m, 0.8 * pot.radius, soil);
-      const double rim_z = findRim(pts, fit, soil, pot, params);
-      result.pot_found = true;
-      base_z = rim_z;
-      result.pot_center_xy = pot.centre;
-      result.pot_radius_m = pot.radius;
-      result.pot_rim_height_m = rim_z;
-      axis = pot.centre;
-      cylinder = pot.radius + params.pot_radius_margin_m;
-      top_z = rim_z + params.pot_top_margin_m;
-    } else {
-      // Without a rim, remove the soil disc only: its extent is that of the soil points.
-      std::vector<double> radii;
-      for (std::size_t i : soil.inliers) radii.push_back((xyOf(pts[i]) - axis).norm());
-      cylinder = quantile(radii, 0.98) + params.pot_radius_margin_m;
-      base_z = soil.plane.at(axis.x(), axis.y());
-      top_z = base_z + params.soil_margin_m;
-      result.warnings.push_back("crop: no pot rim found around the soil; only the soil surface was removed");
-    }
-    result.soil_height_m = soil.plane.at(axis.x(), axis.y());
-    result.soil_noise_m = soil.noise_m;
-    result.soil_tilt_rad = std::atan(std::hypot(soil.plane.a, soil.plane.b));
-    if (result.soil_tilt_rad > 5.0 * kPi / 180.0) {
-      result.warnings.push_back("crop: the soil surface is tilted by more than 5 degrees; heights are measured "
-                                "from its height at the pot axis");
-    }
-
-    result.stem_xy = findStemXy(pts, fit, axis, cylinder, base_z);
-    for (std::size_t i : candidates) {
-      const Eigen::Vector3f& p = pts[i];
-      const Eigen::Vector2d xy = xyOf(p);
-      if ((xy - axis).norm() >= cylinder) continue;
-      const bool at_stem = (xy - result.stem_xy).norm() < params.stem_keep_radius_m;
-      const double cut = at_stem ? soil.plane.at(p) + params.stem_soil_margin_m
-                                  : std::max(top_z, soil.plane.at(p) + params.soil_margin_m);
-      if (p.z() < cut) {
-        remove[i] = 1;
-        ++result.pot_soil_points;
-      }
-    }
-  }
+  removePotAndSoil(pts, candidates, fit, std::max<double>(lo.z(), table_top), params, result,
+                   remove);
 
   std::vector<std::size_t> left;
   for (std::size_t i : candidates) {
     if (!remove[i]) left.push_back(i);
   }
-  const Eigen::Vector2d axis = result.pot_found ? result.pot_center_xy
-                               : result.soil_found ? medianXy(pts, soil.inliers)
-                                                   : Eigen::Vector2d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()));
+  // Walls are looked for far enough from the plant: from the pot's axis, else the stem's,
+  // else the middle of the box.
+  const Eigen::Vector2d axis =
+      result.pot_found    ? result.pot_center_xy
+      : result.soil_found ? result.stem_xy
+                          : Eigen::Vector2d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()));
   for (int w = 0; w < params.max_walls; ++w) {
     WallFit wall;
-    if (!findWall(pts, confidentPoints(cloud, left, params.fit_min_confidence), axis, params, wall)) break;
+    if (!findWall(pts, confidentPoints(cloud, left, params.fit_min_confidence), axis, params, wall))
+      break;
     result.walls.push_back(wall.plane);
     std::vector<std::size_t> next;
     for (std::size_t i : left) {
@@ -542,8 +576,9 @@ CropResult cropToWorkspace(const MergedCloud& cloud, const Workspace& workspace,
 
   result.plant = selectPoints(cloud, left);
   if (left.empty()) {
-    result.warnings.push_back("crop: nothing is left after removing table, pot, soil and wall; is there a plant "
-                              "in the crop box?");
+    result.warnings.push_back(
+        "crop: nothing is left after removing table, pot, soil and wall; is there a plant "
+        "in the crop box?");
   }
   return result;
 }

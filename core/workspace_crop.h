@@ -40,12 +40,16 @@ struct CropParams {
   double pot_radius_margin_m = 0.012;
   /// Inside the pot's cylinder, points lower than max(rim, soil) + this are pot or soil.
   double pot_top_margin_m = 0.012;
-  /// Around the stem axis (radius below), only points lower than soil + stem_soil_margin_m
-  /// are removed, so the stem keeps its base down to the soil noise: 6 mm is 2 sigma of the
-  /// soil's range noise at 0.8 m, which lets ~2 % of the few soil points there through.
+  /// Within this radius of the stem axis (as found just above the rim) only points lower
+  /// than soil + stem_soil_margin_m are removed, so the stem and the lowest leaf bases keep
+  /// what stands above the soil's noise: 6 mm is 2 sigma of the soil's range noise at 0.8 m,
+  /// which lets ~2 % of the few soil points there through (the outlier filters take most).
+  /// In tuning on 8 simulated plants a 15 mm radius lost 2.9 % of the plant's surface points
+  /// and an 8 mm margin 2.6 %, against 2.2 % with these values.
   double stem_keep_radius_m = 0.030;
   double stem_soil_margin_m = 0.006;
-  /// Without a pot rim, points lower than soil + this (3 sigma) are soil.
+  /// Points lower than soil + this (3 sigma of its noise) are soil, anywhere in the pot's
+  /// cylinder; it is also the whole cut when no rim is found.
   double soil_margin_m = 0.010;
   /// A vertical plane with at least this many points is a wall ...
   std::size_t wall_min_points = 100;

@@ -13,7 +13,9 @@ namespace phenoarm::devices::sim {
 /// +y completing a right-handed frame; the table top is the plane z = table_height_m,
 /// the pot stands on it, the wall is the plane x = wall_x_m beyond the plant.
 struct SceneParams {
-  double table_height_m = 0.0;  ///< table top z in the base frame
+  /// Table top z in the base frame: the arm stands on a pedestal above the plant's table, so
+  /// that it reaches the camera poses that look down at the plant (session_simulator.h).
+  double table_height_m = -0.20;
   Eigen::Vector2d pot_center_xy{0.80, 0.0};
   double pot_height_m = 0.15;
   double pot_top_radius_m = 0.075;     ///< outer radius at the rim
@@ -37,7 +39,7 @@ double potInnerRadiusAt(const SceneParams& params, double z);
 /// reflectivities of grey laminate (table 0.45), dark plastic (pot 0.3), moist soil (0.2)
 /// and a white wall (0.8). The table and the wall span y in [-3, 3] m, the table x from
 /// -0.6 m to the wall, the wall z up to 2.5 m above the table: enough to fill the image
-/// background of cameras about 0.8 m in front of the pot looking down at it at 20 deg
+/// background of cameras 0.6 to 0.8 m in front of the pot looking down at it at 15 to 45 deg
 /// from azimuths -35..35 deg. Normals face up (table, soil, rim), out of the pot, into
 /// the pot's inner wall, and -x (wall). Deterministic (the soil bumps are fixed sines).
 Mesh buildStationScene(const SceneParams& params);

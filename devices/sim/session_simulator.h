@@ -19,11 +19,15 @@ namespace phenoarm::devices::sim {
 core::Pose defaultFlangeTof();
 
 /// Where the simulated views look from: an arc around the plant at a distance and elevation.
+/// The defaults are reachable by an RV-3SD standing 0.2 m above the plant's table (see
+/// SceneParams) and chosen by bench-error-breakdown: seen from the thesis's 15 degrees,
+/// near-horizontal blades appear a quarter of their width wide, so a sixth of each leaf's
+/// tapering tip and many lower leaves were lost; from 40 degrees they show most of their top.
 struct ViewArc {
-  double distance_m = 0.80;
-  /// Above the horizontal. With the SR4000's 34.6 degree vertical field of view at 0.8 m this
+  double distance_m = 0.70;
+  /// Above the horizontal. With the SR4000's 34.6 degree vertical field of view at 0.7 m this
   /// and the look-at height frame the soil at the stem base up to about 0.5 m above it.
-  double elevation_deg = 15.0;
+  double elevation_deg = 40.0;
   std::vector<double> azimuths_deg{-35.0, 0.0, 35.0};  ///< right, middle, left, seen from the arm
   double look_at_height_m = 0.27;  ///< above the soil surface
 };

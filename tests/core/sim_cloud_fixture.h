@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,8 @@ class TempDir {
  public:
   explicit TempDir(const std::string& tag) {
     path_ = std::filesystem::temp_directory_path() /
-            ("phenoarm_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(std::random_device{}()));
+            ("phenoarm_" + tag + "_" + std::to_string(::getpid()) + "_" +
+             std::to_string(std::random_device{}()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -77,15 +79,15 @@ inline SimCase simulateCase(const devices::sim::SimulatedSessionParams& params, 
   c.soil_height_m = devices::sim::soilSurfaceHeight(params.scene);
   // The simulator stands the plant on the soil at the pot centre; same params, same plant.
   devices::sim::MaizePlantParams plant = params.plant;
-  plant.stem_base_base = Eigen::Vector3d(params.scene.pot_center_xy.x(), params.scene.pot_center_xy.y(),
-                                         c.soil_height_m);
+  plant.stem_base_base = Eigen::Vector3d(params.scene.pot_center_xy.x(),
+                                         params.scene.pot_center_xy.y(), c.soil_height_m);
   c.plant = devices::sim::generateMaizePlant(plant, seed);
   return c;
 }
 
 /// Distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
-inline float pointTriangleDistance(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                                   const Eigen::Vector3f& c) {
+inline float pointTriangleDistance(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
+                                   const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
   const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
   const float d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return ap.norm();
@@ -134,8 +136,8 @@ inline std::vector<PointTruth> classifyPoints(const MergedCloud& cloud, const Si
     for (std::size_t t = 0; t < boxes.size() && !near; ++t) {
       if (boxes[t].exteriorDistance(p) > kPlantSurfaceToleranceM) continue;
       const auto& tri = mesh.triangles[t];
-      near = pointTriangleDistance(p, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]) <=
-             kPlantSurfaceToleranceM;
+      near = pointTriangleDistance(p, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                                   mesh.vertices[tri[2]]) <= kPlantSurfaceToleranceM;
     }
     truth[i] = near ? PointTruth::PlantSurface : PointTruth::PlantMixed;
   }

@@ -19,8 +19,8 @@ const Eigen::Vector3d kCentre(0.05, 0.05, 0.05);
 
 /// A rotation of `deg` degrees about `axis` through `centre`, then a shift of `shift_m`
 /// along `direction`.
-Pose perturbation(double deg, const Eigen::Vector3d& axis, const Eigen::Vector3d& centre, double shift_m,
-                  const Eigen::Vector3d& direction) {
+Pose perturbation(double deg, const Eigen::Vector3d& axis, const Eigen::Vector3d& centre,
+                  double shift_m, const Eigen::Vector3d& direction) {
   Pose T = Pose::Identity();
   T.linear() = Eigen::AngleAxisd(deg * kPi / 180.0, axis.normalized()).toRotationMatrix();
   T.translation() = centre - T.linear() * centre + shift_m * direction.normalized();
@@ -69,7 +69,7 @@ const Pose kPerturbation = perturbation(1.0, {0.3, -0.5, 0.8}, kCentre, 0.005, {
 
 TEST(ViewRegistration, RecoversAKnownPerturbationPointToPlane) {
   MergedCloud c;
-  addCorner(c, 0, 1, kPerturbation);  // the view to correct
+  addCorner(c, 0, 1, kPerturbation);     // the view to correct
   addCorner(c, 1, 2, Pose::Identity());  // the reference (the middle of views {0, 1})
   const IcpResult r = refineViewsIcp(c);
   EXPECT_EQ(r.reference_view, 1);
@@ -78,8 +78,8 @@ TEST(ViewRegistration, RecoversAKnownPerturbationPointToPlane) {
   EXPECT_TRUE(v.accepted);
   const double before = meanDisplacement(kPerturbation);
   const double after = meanDisplacement(v.T_refined_original * kPerturbation);
-  std::printf("[icp] corner: error %.2f -> %.3f mm in %d iterations, fitness %.2f\n", before * 1e3, after * 1e3,
-              v.iterations, v.fitness);
+  std::printf("[icp] corner: error %.2f -> %.3f mm in %d iterations, fitness %.2f\n", before * 1e3,
+              after * 1e3, v.iterations, v.fitness);
   EXPECT_GT(before, 0.005);  // the shift alone is 5 mm
   // Noise-free surfaces sampled on grids offset by half a pitch: the pairs' planes are exact,
   // so what is left is the prior's pull and the convergence threshold, well under 0.3 mm.
@@ -106,7 +106,8 @@ TEST(ViewRegistration, RecoversAKnownPerturbationPointToPoint) {
   EXPECT_TRUE(r.views[0].accepted);
   // Point pairs are up to half a grid pitch apart on offset grids, so point-to-point stops
   // short: a fifth of the error left is a generous bound.
-  EXPECT_LT(meanDisplacement(r.views[0].T_refined_original * kPerturbation), 0.2 * meanDisplacement(kPerturbation));
+  EXPECT_LT(meanDisplacement(r.views[0].T_refined_original * kPerturbation),
+            0.2 * meanDisplacement(kPerturbation));
 }
 
 TEST(ViewRegistration, CorrectPosesNeverWorsenTheMetric) {
@@ -205,7 +206,8 @@ TEST(ViewRegistration, SimulatedPerturbedViewIsPulledBack) {
   int accepted = 0;
   for (int k = 0; k < 8; ++k) {
     const testing::SimCase c =
-        testing::simulateCase(testing::simParams(static_cast<devices::sim::GrowthStage>(2 + k % 4)), 6000 + k, dir.path());
+        testing::simulateCase(testing::simParams(static_cast<devices::sim::GrowthStage>(2 + k % 4)),
+                              6000 + k, dir.path());
     const LoadedSession filtered =
         testing::filterViews(c.session, [](const Cloud& v) { return removeFlyingPixels(v).cloud; });
     const Workspace& ws = c.session.manifest.workspace;
@@ -223,9 +225,13 @@ TEST(ViewRegistration, SimulatedPerturbedViewIsPulledBack) {
     const double before = viewError(truth, moved, D, Pose::Identity());
     const double after = viewError(truth, moved, D, r.corrections[static_cast<std::size_t>(moved)]);
     const int other = 2 - moved;
-    const double other_after = viewError(truth, other, Pose::Identity(), r.corrections[static_cast<std::size_t>(other)]);
-    std::printf("[icp] plant %d: moved view %d error %.2f -> %.2f mm, other view %.2f mm, metric %.2f -> %.2f mm\n", k,
-                moved, before * 1e3, after * 1e3, other_after * 1e3, r.metric_before_m * 1e3, r.metric_after_m * 1e3);
+    const double other_after =
+        viewError(truth, other, Pose::Identity(), r.corrections[static_cast<std::size_t>(other)]);
+    std::printf(
+        "[icp] plant %d: moved view %d error %.2f -> %.2f mm, other view %.2f mm, metric %.2f -> "
+        "%.2f mm\n",
+        k, moved, before * 1e3, after * 1e3, other_after * 1e3, r.metric_before_m * 1e3,
+        r.metric_after_m * 1e3);
     before_sum += before;
     after_sum += after;
     for (const ViewCorrection& v : r.views) accepted += v.view == moved && v.accepted;
@@ -244,18 +250,22 @@ TEST(ViewRegistration, SimulatedExactPosesNeverWorsenTheMetric) {
   testing::TempDir dir("icp_exact");
   for (int k = 0; k < 6; ++k) {
     const testing::SimCase c =
-        testing::simulateCase(testing::simParams(static_cast<devices::sim::GrowthStage>(2 + k % 4)), 7000 + k, dir.path());
+        testing::simulateCase(testing::simParams(static_cast<devices::sim::GrowthStage>(2 + k % 4)),
+                              7000 + k, dir.path());
     const LoadedSession filtered =
         testing::filterViews(c.session, [](const Cloud& v) { return removeFlyingPixels(v).cloud; });
-    const MergedCloud box = cropToWorkspace(mergeViews(filtered, {}), c.session.manifest.workspace).in_box;
+    const MergedCloud box =
+        cropToWorkspace(mergeViews(filtered, {}), c.session.manifest.workspace).in_box;
     const IcpResult r = refineViewsIcp(box);
     EXPECT_LE(r.metric_after_m, r.metric_before_m);
     for (const ViewCorrection& v : r.views) {
       EXPECT_LE(v.accepted ? v.metric_after_m : v.metric_before_m, v.metric_before_m);
       const double moved = viewError(box, v.view, Pose::Identity(), v.T_refined_original);
-      std::printf("[icp] exact poses, plant %d view %d: accepted %d, moved %.2f mm (ICP alone %.2f mm), fitness %.2f\n",
-                  k, v.view, v.accepted, moved * 1e3, viewError(box, v.view, Pose::Identity(), v.T_icp) * 1e3,
-                  v.fitness);
+      std::printf(
+          "[icp] exact poses, plant %d view %d: accepted %d, moved %.2f mm (ICP alone %.2f mm), "
+          "fitness %.2f\n",
+          k, v.view, v.accepted, moved * 1e3,
+          viewError(box, v.view, Pose::Identity(), v.T_icp) * 1e3, v.fitness);
       // The 5 % improvement bar keeps most noise fits out; what gets through moves < 2.5 mm.
       EXPECT_LT(moved, 0.0025);
     }

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/plant_traits_measure.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/mixed_pixel_recovery.h"
+#include "core/types.h"
+#include "core/workspace_crop.h"
+#include "tests/core/sim_cloud_fixture.h"
+#include "tests/support/plant_fixtures.h"
+
+namespace phenoarm::core {
+namespace {
+
+namespace fx = phenoarm::testing;
+using fx::kPiTest;
+
+constexpr double kSoil = 0.14;
+constexpr double kStemRadius = 0.005;
+constexpr double kTopCollar = 0.24;
+
+struct Seedling {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector3d> low_midrib, top_midrib, whorl_midrib;
+};
+
+/// A stem cylinder (10 mm across) to the top collar at 100 mm, a 150 mm leaf at 30 mm, a
+/// 200 mm leaf at the top collar on the other side, a 120 mm whorl leaf above it.
+Seedling seedling() {
+  Seedling s;
+  s.points = fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
+  const auto surface = [](double az, double z) {
+    return Eigen::Vector3d(0.8 + kStemRadius * std::cos(az), kStemRadius * std::sin(az), z);
+  };
+  fx::append(s.points, fx::ribbonLeaf(surface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.015, 0.003, 0.001, &s.low_midrib));
+  fx::append(s.points, fx::ribbonLeaf(surface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001,
+                                      &s.top_midrib));
+  fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, 1.5, 1.3, 0.12,
+                                      0.006, 0.003, 0.001, &s.whorl_midrib));
+  return s;
+}
+
+SegmentationParams analyticParams() {
+  SegmentationParams params;
+  params.trunk.width_bias_m = 0;  // no mixed pixels widen the analytic stem
+  return params;
+}
+
+TEST(PlantTraitsMeasure, AnalyticSeedling) {
+  const Seedling s = seedling();
+  MergedCloud cloud;
+  cloud.points_base = s.points;
+  const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+  const PlantTraits t = measurePlantTraits(cloud, seg, {});
+  ASSERT_EQ(t.leaf_count, 3);
+  ASSERT_TRUE(t.stem_height_m && t.plant_height_m && t.stem_diameter_cylinder_m);
+  // Soil to the top collar, 100 mm; the base is found within a few mm (skeleton extension).
+  EXPECT_NEAR(*t.stem_height_m, 0.10, 0.006);
+  // The whorl's tip is the highest point.
+  float top = 0;
+  for (const auto& p : s.points) top = std::max(top, p.z());
+  EXPECT_NEAR(*t.plant_height_m, top - kSoil, 0.003);
+  // Circle fit on the front half of a 10 mm stem with 1 mm noise.
+  EXPECT_NEAR(*t.stem_diameter_cylinder_m, 0.010, 0.002);
+  EXPECT_FALSE(t.stem_diameter_silhouette_m) << "no views, no silhouette";
+
+  const LeafTraits& low = t.leaves[0];
+  const LeafTraits& high = t.leaves[1];
+  const LeafTraits& whorl = t.leaves[2];
+  EXPECT_TRUE(whorl.whorl);
+  ASSERT_TRUE(low.length_m && high.length_m && whorl.length_m);
+  EXPECT_NEAR(*low.length_m, 0.15, 0.05 * 0.15);
+  // Known limitation, measured: the top collar comes out ~5 mm low (the base extension
+  // follows the leaf's steep first direction down into the stem), which lengthens the top
+  // leaf by ~10 mm and the whorl (based 2 mm above the collar) by ~7 mm.
+  EXPECT_NEAR(*high.length_m, 0.20, 0.07 * 0.20);
+  EXPECT_NEAR(*whorl.length_m, 0.121, 0.08 * 0.121);
+  // Chord angles of the known midribs.
+  const auto chordAngles = [](const std::vector<Eigen::Vector3d>& m) {
+    const Eigen::Vector3d c = m.back() - m.front();
+    return std::make_pair(std::atan2(c.z(), c.head<2>().norm()), std::atan2(c.y(), c.x()));
+  };
+  EXPECT_NEAR(*low.inclination_rad, chordAngles(s.low_midrib).first, 0.05);
+  EXPECT_NEAR(*low.azimuth_rad, 0.0, 0.08);  // measured 0.056: the chord from a 3 mm-wide base
+  EXPECT_NEAR(std::abs(*high.azimuth_rad), kPiTest, 0.05);
+  // The centre is the skeleton's midpoint by arc length, close to the true midrib's.
+  const Eigen::Vector3d true_centre = pointAtArc(s.low_midrib, 0.5 * polylineLength(s.low_midrib));
+  EXPECT_LT((low.center_base - true_centre).norm(), 0.006);
+  // The flat ribbon's normal at its centre: tangent x horizontal side, up to sign.
+  ASSERT_TRUE(low.center_normal_base);
+  const auto pr = projectOntoSkeleton(s.low_midrib, true_centre);
+  const Eigen::Vector3d tangent = (s.low_midrib[pr.segment + 1] - s.low_midrib[pr.segment]).normalized();
+  const Eigen::Vector3d normal = tangent.cross(Eigen::Vector3d::UnitY()).normalized();
+  EXPECT_GT(std::abs(low.center_normal_base->dot(normal)), 0.95);
+  // Width 15 mm across; one-sided area length x width. Known limitation, measured: 1 mm of
+  // range noise on a 15 mm ribbon widens it to ~18.7 mm (the 10-90 % span scaled by 1/0.8
+  // spreads the noise too), and the area with it.
+  ASSERT_TRUE(low.width_m && low.area_m2);
+  EXPECT_NEAR(*low.width_m, 0.015, 0.0045);
+  EXPECT_NEAR(*low.area_m2, 0.15 * 0.015, 0.3 * 0.15 * 0.015);
+  EXPECT_EQ(low.skeleton_base.front(), low.base_base);
+  EXPECT_EQ(low.skeleton_base.back(), low.tip_base);
+}
+
+TEST(PlantTraitsMeasure, SilhouetteDiameterOfACylinderSeenByOneCamera) {
+  // A 12 mm stem 0.8 m in front of a camera with 0.25 deg pixels, rendered ray by ray.
+  constexpr double kDiameter = 0.012, kPitch = 0.25 * kPiTest / 180;
+  const Eigen::Vector3d origin(0.0, 0.0, 0.20);
+  const Eigen::Vector2d centre(0.8, 0.0);
+  MergedCloud cloud;
+  constexpr int kWidth = 40, kHeight = 60;
+  for (int row = 0; row < kHeight; ++row) {
+    for (int col = 0; col < kWidth; ++col) {
+      const double az = (col - kWidth / 2 + 0.5) * kPitch, el = -(row - kHeight / 2 + 0.5) * kPitch;
+      const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      // Ray against the vertical cylinder: |o_xy + t u_xy - c| = r.
+      const Eigen::Vector2d w = origin.head<2>() - centre, d = u.head<2>();
+      const double a = d.squaredNorm(), b = 2 * w.dot(d), c = w.squaredNorm() - 0.25 * kDiameter * kDiameter;
+      const double disc = b * b - 4 * a * c;
+      if (disc < 0) continue;
+      const double t = (-b - std::sqrt(disc)) / (2 * a);
+      cloud.points_base.push_back((origin + t * u).cast<float>());
+      cloud.view_index.push_back(0);
+      cloud.pixel_index.push_back(static_cast<std::uint32_t>(row * kWidth + col));
+      cloud.confidence.push_back(1.0f);
+    }
+  }
+  StemLeafSegmentation seg;
+  seg.soil_height_m = 0.15;
+  StemAxis axis;
+  axis.point_base = Eigen::Vector3d(centre.x(), centre.y(), 0.15);
+  axis.radius_m = 0.5 * kDiameter;
+  seg.stem = axis;
+  seg.stem_top_z = 0.25;
+  for (std::size_t i = 0; i < cloud.points_base.size(); ++i) seg.stem_points.push_back(i);
+  seg.labels.assign(cloud.points_base.size(), kLabelStem);
+  const PlantTraits t = measurePlantTraits(cloud, seg, {origin});
+  ASSERT_TRUE(t.stem_diameter_silhouette_m);
+  // Pixel centres that hit the stem: about D / (0.8 m * pitch) = 3.4 per row, so the area
+  // over the length is right to within about half a pixel footprint (1.7 mm; measured 1.9).
+  EXPECT_NEAR(*t.stem_diameter_silhouette_m, kDiameter, 0.0021);
+  EXPECT_EQ(t.stem_diameter_m, t.stem_diameter_silhouette_m) << "the default method";
+}
+
+TEST(PlantTraitsMeasure, MissingStemGivesNullsWithReasons) {
+  const auto pts = fx::ribbonLeaf(Eigen::Vector3d(0.8, 0, 0.2), 0.0, 0.0, 0.0, 0.12, 0.02, 0.003);
+  MergedCloud cloud;
+  cloud.points_base = pts;
+  const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil);
+  const PlantTraits t = measurePlantTraits(cloud, seg, {});
+  EXPECT_EQ(t.leaf_count, 1);
+  EXPECT_FALSE(t.stem_height_m);
+  EXPECT_FALSE(t.stem_diameter_m);
+  ASSERT_TRUE(t.leaves[0].length_m);
+  EXPECT_NEAR(*t.leaves[0].length_m, 0.12, 0.006);
+  const bool explained = std::any_of(t.warnings.begin(), t.warnings.end(), [](const std::string& w) {
+    return w.find("stem height") != std::string::npos;
+  });
+  EXPECT_TRUE(explained);
+}
+
+TEST(PlantTraitsMeasure, MismatchedSegmentationMeasuresNothing) {
+  MergedCloud cloud;
+  cloud.points_base.assign(10, Eigen::Vector3f(0.8f, 0, 0.2f));
+  const PlantTraits t = measurePlantTraits(cloud, StemLeafSegmentation{}, {});
+  EXPECT_EQ(t.leaf_count, 0);
+  EXPECT_FALSE(t.plant_height_m);
+  EXPECT_FALSE(t.warnings.empty());
+}
+
+TEST(PlantTraitsMeasure, ViewOriginsAreTheCameraCentres) {
+  SessionManifest m;
+  m.calibration.T_flange_tof.translation() = Eigen::Vector3d(0, 0, 0.1);
+  ViewRecord v;
+  v.T_base_flange.translation() = Eigen::Vector3d(0.2, 0.3, 0.4);
+  v.T_base_flange.linear() = Eigen::AngleAxisd(kPiTest, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  m.views.push_back(v);
+  const auto origins = viewOrigins(m);
+  ASSERT_EQ(origins.size(), 1u);
+  // The flange's +z points down after the half turn about x, so the camera sits 0.1 below.
+  EXPECT_TRUE(origins[0].isApprox(Eigen::Vector3d(0.2, 0.3, 0.3)));
+}
+
+TEST(PlantTraitsMeasure, SimulatedV4PlantNearTruth) {
+  core::testing::TempDir dir("traits");
+  const auto c = core::testing::simulateCase(core::testing::simParams(devices::sim::GrowthStage::V4), 6, dir.path());
+  MergedCloud merged = recoverMixedPixels(mergeViews(c.session, {}), viewGeometry(c.session)).cloud;
+  const CropResult crop = cropToWorkspace(merged, c.session.manifest.workspace);
+  const StemLeafSegmentation seg = segmentStemLeaves(crop.plant, crop.soil_height_m);
+  const PlantTraits t = measurePlantTraits(crop.plant, seg, viewOrigins(c.session.manifest));
+  const PlantTruth& truth = c.plant.truth;
+  ASSERT_EQ(t.leaf_count, truth.leaf_count);
+  // Leaves are numbered bottom to top in both; the benchmark's median error is 4 %.
+  std::vector<double> errors;
+  for (int k = 0; k < truth.leaf_count; ++k) {
+    ASSERT_TRUE(t.leaves[k].length_m);
+    errors.push_back(std::abs(*t.leaves[k].length_m - truth.leaves[k].length_m) / truth.leaves[k].length_m);
+  }
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.08);
+  EXPECT_TRUE(t.leaves.back().whorl);
+  ASSERT_TRUE(t.stem_height_m && t.plant_height_m && t.stem_diameter_m);
+  EXPECT_NEAR(*t.stem_height_m, truth.stem_height_m, 0.12 * truth.stem_height_m);
+  EXPECT_NEAR(*t.plant_height_m, truth.plant_height_m, 0.05 * truth.plant_height_m);
+  // Benchmark: silhouette diameters within about 2.5 mm (75th percentile 3 mm).
+  EXPECT_NEAR(*t.stem_diameter_m, truth.stem_diameter_m, 0.004);
+}
+
+}  // namespace
+}  // namespace phenoarm::core

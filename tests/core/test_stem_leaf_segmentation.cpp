@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/stem_leaf_segmentation.h"
+
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "core/mixed_pixel_recovery.h"
+#include "core/types.h"
+#include "core/workspace_crop.h"
+#include "tests/core/sim_cloud_fixture.h"
+#include "tests/support/plant_fixtures.h"
+
+namespace phenoarm::core {
+namespace {
+
+namespace fx = phenoarm::testing;
+using fx::kPiTest;
+
+constexpr double kSoil = 0.14;
+constexpr double kStemRadius = 0.005;
+constexpr double kLowerCollar = 0.17;
+constexpr double kTopCollar = 0.24;  // stem height 100 mm
+
+/// A V2 seedling made of analytic parts: a stem cylinder up to the top collar, a collared
+/// leaf at each collar on opposite sides, and the whorl leaf leaving the axis just above the
+/// top collar at `whorl_elevation`, drooping by 0.2 rad to its tip (1.5707 stays in the
+/// stem's column; 1.5 leans out of it near the tip, as a real whorl does).
+std::vector<Eigen::Vector3f> analyticSeedling(double whorl_elevation) {
+  auto pts = fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
+  const auto surface = [](double az, double z) {
+    return Eigen::Vector3d(0.8 + kStemRadius * std::cos(az), kStemRadius * std::sin(az), z);
+  };
+  fx::append(pts, fx::ribbonLeaf(surface(0.0, kLowerCollar), 0.0, 0.7, -0.3, 0.15, 0.015, 0.003, 0.001));
+  fx::append(pts, fx::ribbonLeaf(surface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001));
+  fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, whorl_elevation,
+                                           whorl_elevation - 0.2, 0.12, 0.006, 0.003, 0.001));
+  return pts;
+}
+
+/// The analytic parts have no mixed pixels widening the stem's silhouette.
+SegmentationParams analyticParams() {
+  SegmentationParams params;
+  params.trunk.width_bias_m = 0;
+  return params;
+}
+
+TEST(StemLeafSegmentation, RobustFindsCollaredLeavesAndTheWhorl) {
+  const auto pts = analyticSeedling(1.5);
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, analyticParams());
+  ASSERT_TRUE(seg.stem.has_value());
+  ASSERT_EQ(seg.leaves.size(), 3u);
+  EXPECT_FALSE(seg.leaves[0].whorl);
+  EXPECT_FALSE(seg.leaves[1].whorl);
+  EXPECT_TRUE(seg.leaves[2].whorl) << "the upright top leaf is the whorl";
+  // The top collar comes from the top leaf's skeleton extended to the stem surface: within
+  // a few millimetres of where the blade leaves the stem.
+  ASSERT_TRUE(seg.stem_top_z.has_value());
+  EXPECT_NEAR(*seg.stem_top_z, kTopCollar, 0.006);
+  EXPECT_NEAR(seg.leaves[0].base_base.z(), kLowerCollar, 0.006);
+  EXPECT_NEAR(seg.stem->radius_m, kStemRadius, 0.002);
+  // The axis runs through the stem (a few degrees of tilt from the leaf bases beside it do
+  // not matter for the collars): within 2 mm of the stem's centre at mid-height.
+  const Eigen::Vector3d mid = seg.stem->pointAtHeight(0.5 * (kSoil + kTopCollar));
+  EXPECT_LT(std::hypot(mid.x() - 0.8, mid.y()), 0.002);
+  // Every stem sample away from the collars is labelled stem.
+  std::size_t stem = 0, stem_ok = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double d = std::hypot(pts[i].x() - 0.8, pts[i].y());
+    const bool near_collar = std::abs(pts[i].z() - kLowerCollar) < 0.01 || pts[i].z() > kTopCollar - 0.01;
+    if (d < kStemRadius + 0.003 && !near_collar) {
+      ++stem;
+      stem_ok += seg.labels[i] == kLabelStem;
+    }
+  }
+  EXPECT_GT(stem, 120u);  // 60 mm of stem away from the collars, 7 samples every 3 mm
+  EXPECT_EQ(stem_ok, stem);
+  for (std::size_t i = 0; i < pts.size() && stem_ok != stem; ++i) {
+    const double d = std::hypot(pts[i].x() - 0.8, pts[i].y());
+    if (d < kStemRadius + 0.003 && seg.labels[i] != kLabelStem) ADD_FAILURE() << pts[i].transpose() << " label " << seg.labels[i];
+  }
+}
+
+TEST(StemLeafSegmentation, ThesisStemSwallowsAnUprightWhorl) {
+  const auto pts = analyticSeedling(1.67);  // upright, bending back over the axis
+  SegmentationParams params;
+  params.method = SegmentationMethod::Thesis;
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, params);
+  // The whorl stands in the stem's column, so the column's top is the whorl's tip (its
+  // base 3 mm above the top collar plus 120 mm of upright blade) and only two leaves remain:
+  // the thesis method's known failure.
+  ASSERT_TRUE(seg.stem_top_z.has_value());
+  EXPECT_NEAR(*seg.stem_top_z, kTopCollar + 0.003 + 0.12, 0.01);
+  EXPECT_EQ(seg.leaves.size(), 2u);
+  // The robust method separates it.
+  const StemLeafSegmentation robust = segmentStemLeaves(pts, kSoil, analyticParams());
+  ASSERT_EQ(robust.leaves.size(), 3u);
+  EXPECT_TRUE(robust.leaves.back().whorl);
+  EXPECT_NEAR(*robust.stem_top_z, kTopCollar, 0.006);
+}
+
+TEST(StemLeafSegmentation, EmptyAndSoilOnlyCloudsGiveWarningsNotCrashes) {
+  for (const auto& pts : {std::vector<Eigen::Vector3f>{}, std::vector<Eigen::Vector3f>(50, Eigen::Vector3f(0.8f, 0, 0.1f))}) {
+    for (auto method : {SegmentationMethod::Thesis, SegmentationMethod::Robust}) {
+      SegmentationParams params;
+      params.method = method;
+      const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, params);
+      EXPECT_TRUE(seg.leaves.empty());
+      EXPECT_FALSE(seg.stem.has_value());
+      EXPECT_EQ(seg.labels.size(), pts.size());
+      ASSERT_FALSE(seg.warnings.empty());
+    }
+  }
+}
+
+TEST(StemLeafSegmentation, NoStemStillClustersLeaves) {
+  // A lone horizontal blade: nothing stands vertical.
+  const auto pts = fx::ribbonLeaf(Eigen::Vector3d(0.8, 0, 0.2), 0.0, 0.0, 0.0, 0.12, 0.02, 0.003);
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil);
+  EXPECT_FALSE(seg.stem.has_value());
+  EXPECT_EQ(seg.leaves.size(), 1u);
+  ASSERT_FALSE(seg.warnings.empty());
+  EXPECT_NE(seg.warnings.front().find("no near-vertical stem"), std::string::npos);
+}
+
+TEST(StemLeafSegmentation, UntrustedPointsDoNotShapeTheSegmentation) {
+  auto pts = analyticSeedling(1.5);
+  MergedCloud cloud;
+  cloud.points_base = pts;
+  cloud.confidence.assign(pts.size(), 1.0f);
+  // A flying mixed pixel far from every organ: with low confidence it is no leaf of its own.
+  cloud.points_base.emplace_back(0.80f, -0.15f, 0.30f);
+  cloud.confidence.push_back(0.01f);
+  const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil);
+  EXPECT_EQ(seg.trusted_points, pts.size());
+  EXPECT_EQ(seg.leaves.size(), 3u);
+  cloud.confidence.back() = 1.0f;
+  SegmentationParams params;
+  params.min_leaf_points = 1;
+  params.min_detached_leaf_points = 1;
+  params.min_leaf_reach_m = 0;
+  EXPECT_EQ(segmentStemLeaves(cloud, kSoil, params).leaves.size(), 4u) << "trusted, it would be";
+}
+
+/// Simulated plants, the robust method on the recommended front end (mixed-pixel recovery
+/// on the merged views, then the crop), against the simulator's truth.
+class SimulatedSegmentation : public ::testing::TestWithParam<int> {};
+
+TEST_P(SimulatedSegmentation, LeafCountAndStemHeightNearTruth) {
+  const int seed = GetParam();
+  core::testing::TempDir dir("seg");
+  const auto c = core::testing::simulateCase(core::testing::simParams(static_cast<devices::sim::GrowthStage>(2 + seed % 4)),
+                                       static_cast<std::uint64_t>(seed), dir.path());
+  MergedCloud merged = mergeViews(c.session, {});
+  merged = recoverMixedPixels(std::move(merged), viewGeometry(c.session)).cloud;
+  const CropResult crop = cropToWorkspace(merged, c.session.manifest.workspace);
+  ASSERT_TRUE(crop.soil_found);
+  const StemLeafSegmentation seg = segmentStemLeaves(crop.plant, crop.soil_height_m);
+  const PlantTruth& truth = c.plant.truth;
+  // Over 60 benchmark plants 80 % had the exact count and the rest were off by one (a first
+  // leaf hidden behind the pot rim, or a leaf cut in two).
+  EXPECT_LE(std::abs(static_cast<int>(seg.leaves.size()) - truth.leaf_count), 1);
+  ASSERT_TRUE(seg.stem_top_z.has_value());
+  // The benchmark's median stem height error is 5 %; 12 % is about its 75th percentile.
+  EXPECT_NEAR(*seg.stem_top_z - crop.soil_height_m, truth.stem_height_m, 0.12 * truth.stem_height_m);
+  // Most trusted stem pixels (truth) are labelled stem.
+  std::size_t stem = 0, stem_ok = 0;
+  for (std::size_t i = 0; i < crop.plant.points_base.size(); ++i) {
+    const std::uint32_t label = c.labels[crop.plant.view_index[i]].labels[crop.plant.pixel_index[i]];
+    if (label != kLabelStem || crop.plant.confidence[i] < 0.5f) continue;
+    ++stem;
+    stem_ok += seg.labels[i] == kLabelStem;
+  }
+  ASSERT_GT(stem, 20u);
+  EXPECT_GT(static_cast<double>(stem_ok) / static_cast<double>(stem), 0.8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, SimulatedSegmentation, ::testing::Values(3, 6, 17));
+
+}  // namespace
+}  // namespace phenoarm::core
