@@ -181,6 +181,10 @@ int main(int argc, char** argv) {
         base_dr_mm.push_back((lm.base_base - lt.base_base).head<2>().norm() * 1000);
       }
       (m.truth_index == static_cast<int>(truth->leaves.size()) ? pipeline_whorl : pipeline_err).push_back(e);
+      if (opt.verbose && std::abs(e) > 15)
+        std::printf("   plant %d leaf %d/%zu: %+.0f %% (truth %.0f mm, %zu points, base dz %+.0f mm, tip %.0f mm off)\n", i,
+                    m.truth_index, truth->leaves.size(), e, lt.length_m * 1000, lm.points,
+                    (lm.base_base.z() - lt.base_base.z()) * 1000, (lm.tip_base - lt.tip_base).norm() * 1000);
     }
     for (std::size_t k = 1; k < found.size(); ++k) {
       if (found[k]) continue;

@@ -63,8 +63,11 @@ struct LeafSkeletonParams {
   /// low, 0.5 put them 3 mm high, 0.3 within 0.5 mm.
   double base_inward_weight = 0.3;
   /// Extend the tip along the skeleton's last direction as far as mixed-pixel rays support
-  /// it (see RaySamples), by at most this much; 0 turns ray tip recovery off.
-  double max_tip_extension_m = 0.05;
+  /// it (see RaySamples), by at most this much; 0 turns ray tip recovery off. Off by
+  /// default: on simulated plants seen from 40 degrees it lengthened leaves by 1 % (median)
+  /// but ran low leaves' tips on along soil and pot mixed pixels (+20 to +70 %), raising the
+  /// mean error from 6.9 to 8.6 % (bench-error-breakdown, 64 plants).
+  double max_tip_extension_m = 0.0;
   /// A ray supports the tip extension where it passes within this distance of it.
   double tip_ray_tolerance_m = 0.003;
   /// Supported stretches of the extension must not be interrupted by more than this.

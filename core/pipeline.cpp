@@ -99,7 +99,8 @@ Result<PipelineOutput> runPipeline(const LoadedSession& session, const PipelineP
   if (progress.cancelled()) return cancelled();
 
   progress.report(0.75, "measuring traits");
-  doc.traits = measurePlantTraits(plant, segmentation, viewOrigins(session.manifest), params.traits);
+  const MergedCloud all_samples = mergeViews(session, {});
+  doc.traits = measurePlantTraits(plant, segmentation, viewOrigins(session.manifest), params.traits, &all_samples);
   doc.traits.soil_height_m = soil;
   doc.traits.warnings.insert(doc.traits.warnings.begin(), warnings.begin(), warnings.end());
   doc.points_kept = plant.points_base.size();

@@ -201,7 +201,8 @@ std::vector<Eigen::Vector3d> viewOrigins(const SessionManifest& manifest) {
 }
 
 PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentation& seg,
-                               const std::vector<Eigen::Vector3d>& view_origins_base, const TraitsParams& params) {
+                               const std::vector<Eigen::Vector3d>& view_origins_base, const TraitsParams& params,
+                               const MergedCloud* view_samples) {
   PlantTraits traits;
   traits.soil_height_m = seg.soil_height_m;
   traits.warnings = seg.warnings;
@@ -317,7 +318,7 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     }
   }
   if (const double r = circleFitRadius(band, *seg.stem); r > 0) traits.stem_diameter_cylinder_m = 2 * r;
-  if (has_views) traits.stem_diameter_silhouette_m = silhouetteDiameter(cloud, seg, view_origins_base, z0, z1, params.min_confidence);
+  if (has_views) traits.stem_diameter_silhouette_m = silhouetteDiameter(view_samples ? *view_samples : cloud, seg, view_origins_base, z0, z1, params.min_confidence);
   traits.stem_diameter_m = params.diameter_method == StemDiameterMethod::Silhouette ? traits.stem_diameter_silhouette_m
                                                                                      : traits.stem_diameter_cylinder_m;
   if (!traits.stem_diameter_m) {

@@ -53,10 +53,12 @@ std::vector<Eigen::Vector3d> viewOrigins(const SessionManifest& manifest);
 ///
 /// `cloud` is the cloud `segmentation` was made from (same points, same order);
 /// `view_origins_base` (see viewOrigins) enables tip recovery from mixed-pixel rays and the
-/// silhouette diameter, and may be empty. A trait that cannot be measured stays empty with
-/// the reason in `warnings`. Never fails; re-entrant.
+/// silhouette diameter, and may be empty. `view_samples`, when given, are every sample of the
+/// views before any filter (mixed pixels included) for the silhouette: the flying-pixel
+/// filter deletes the stem's edge pixels, which made silhouettes ~1.8 mm narrow. A trait
+/// that cannot be measured stays empty with the reason in `warnings`. Never fails; re-entrant.
 PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentation& segmentation,
                                const std::vector<Eigen::Vector3d>& view_origins_base,
-                               const TraitsParams& params = {});
+                               const TraitsParams& params = {}, const MergedCloud* view_samples = nullptr);
 
 }  // namespace phenoarm::core

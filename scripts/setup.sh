@@ -9,8 +9,12 @@ packages=(
   # libraries (see docs/ and ../shared/docs/qt6-vtk-pcl-on-debian12.md)
   qt6-base-dev libqt6opengl6-dev libvtk9-dev libpcl-dev libopencv-dev
   libeigen3-dev libboost-dev nlohmann-json3-dev libgtest-dev
+  # GLCM reference tests and bench (scikit-image's graycomatrix/graycoprops)
+  python3-skimage
   # headless GUI runs and screenshots
   xvfb xauth libgl1-mesa-dri xdotool imagemagick
+  # the Open3D comparison in bench-pipeline (bench/open3d_thesis.py)
+  python3-open3d
 )
 
 missing=()

@@ -10,6 +10,15 @@
 namespace phenoarm::core {
 namespace {
 
+/// The analytic ribbons end square at full width, so nothing of them goes unseen: no tip
+/// allowance (the default adds one for the tapering tips a ToF camera cannot see).
+LeafSkeletonParams squareTip() {
+  LeafSkeletonParams params;
+  params.tip_allowance_m = 0;
+  return params;
+}
+
+
 namespace fx = phenoarm::testing;
 using fx::kPiTest;
 
@@ -39,7 +48,7 @@ TEST_P(GeodesicSkeletonAtAzimuth, RibbonOfKnownLengthAnyAzimuth) {
                                        &midrib);
   LeafBaseHint hint;
   hint.stem = stem;
-  const auto skel = fitLeafSkeleton(pts, hint, {});
+  const auto skel = fitLeafSkeleton(pts, hint, squareTip());
   ASSERT_TRUE(skel.ok()) << skel.error().message;
   // The ribbon is built with exact arc length kLength; slice centroids of 1 mm noise and the
   // end slices' reach leave a few millimetres of error: 3 % of 200 mm is 6 mm.
@@ -64,7 +73,7 @@ TEST(LeafSkeleton, BaseHiddenNearTheStemIsExtendedToTheSurface) {
   }
   LeafBaseHint hint;
   hint.stem = stem;
-  const auto skel = fitLeafSkeleton(pts, hint, {});
+  const auto skel = fitLeafSkeleton(pts, hint, squareTip());
   ASSERT_TRUE(skel.ok());
   // The first 20 mm bend little (elevation falls 0.05 rad over them), so a straight extension
   // along the first direction lands within a couple of millimetres of the collar.
@@ -79,7 +88,7 @@ TEST(LeafSkeleton, AnchorFixesTheBase) {
   const auto pts = fx::ribbonLeaf(anchor + Eigen::Vector3d(0, 0, 0.01), 0.0, 1.5, 1.3, 0.12, 0.008, kStep);
   LeafBaseHint hint;
   hint.anchor_base = anchor;
-  const auto skel = fitLeafSkeleton(pts, hint, {});
+  const auto skel = fitLeafSkeleton(pts, hint, squareTip());
   ASSERT_TRUE(skel.ok());
   EXPECT_LT((skel->polyline_base.front() - anchor).norm(), 1e-9);
   // 10 mm from the anchor to the blade plus the 120 mm blade.
@@ -90,7 +99,7 @@ TEST(LeafSkeleton, ThesisFitAlongEitherPlanAxis) {
   for (double az : {0.0, 0.5 * kPiTest, 2.0}) {
     const StemAxis stem = verticalStem(0.004);
     const auto pts = fx::ribbonLeaf(surfacePoint(stem, az, 0.2), az, 0.6, 0.0, kLength, kWidth, kStep);
-    LeafSkeletonParams params;
+    LeafSkeletonParams params = squareTip();
     params.method = SkeletonMethod::Thesis;
     params.thesis_polynomial_order = 3;
     LeafBaseHint hint;
@@ -104,7 +113,7 @@ TEST(LeafSkeleton, ThesisFitAlongEitherPlanAxis) {
 
 TEST(LeafSkeleton, ThesisFitRejectsAnUprightLeafAndABadOrder) {
   const auto upright = fx::ribbonLeaf(Eigen::Vector3d(0.8, 0, 0.2), 0.0, 1.5707, 1.5707, 0.1, 0.004, kStep);
-  LeafSkeletonParams params;
+  LeafSkeletonParams params = squareTip();
   params.method = SkeletonMethod::Thesis;
   EXPECT_FALSE(fitLeafSkeleton(upright, {}, params).ok());
   params.thesis_polynomial_order = 5;
@@ -116,7 +125,7 @@ TEST(LeafSkeleton, ThesisFitRejectsAnUprightLeafAndABadOrder) {
 
 TEST(LeafSkeleton, TooFewPointsIsAnError) {
   const std::vector<Eigen::Vector3f> two{{0, 0, 0}, {0.01f, 0, 0}};
-  const auto skel = fitLeafSkeleton(two, {}, {});
+  const auto skel = fitLeafSkeleton(two, {}, squareTip());
   ASSERT_FALSE(skel.ok());
   EXPECT_EQ(skel.error().code, ErrorCode::InvalidInput);
 }
@@ -146,8 +155,10 @@ TEST(LeafSkeleton, MixedPixelRaysFromTwoViewsRecoverAHiddenTip) {
   }
   LeafBaseHint hint;
   hint.stem = stem;
-  const auto without = fitLeafSkeleton(body, hint, {});
-  const auto with = fitLeafSkeleton(body, hint, {}, &rays);
+  LeafSkeletonParams params = squareTip();
+  params.max_tip_extension_m = 0.05;  // off by default; this test is about what it does
+  const auto without = fitLeafSkeleton(body, hint, params);
+  const auto with = fitLeafSkeleton(body, hint, params, &rays);
   ASSERT_TRUE(without.ok() && with.ok());
   // Without rays the skeleton stops about 30 mm short; with them it follows the consensus
   // of both views to the tip, within a step of the search (8 mm).

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/mixed_pixel_recovery.h"
+#include "core/pipeline.h"
 #include "core/types.h"
 #include "core/workspace_crop.h"
 #include "tests/core/sim_cloud_fixture.h"
@@ -43,6 +44,13 @@ Seedling seedling() {
   return s;
 }
 
+/// The analytic ribbons end square at full width: no allowance for an unseen tapering tip.
+TraitsParams squareTipTraits() {
+  TraitsParams params;
+  params.skeleton.tip_allowance_m = 0;
+  return params;
+}
+
 SegmentationParams analyticParams() {
   SegmentationParams params;
   params.trunk.width_bias_m = 0;  // no mixed pixels widen the analytic stem
@@ -54,7 +62,7 @@ TEST(PlantTraitsMeasure, AnalyticSeedling) {
   MergedCloud cloud;
   cloud.points_base = s.points;
   const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
-  const PlantTraits t = measurePlantTraits(cloud, seg, {});
+  const PlantTraits t = measurePlantTraits(cloud, seg, {}, squareTipTraits());
   ASSERT_EQ(t.leaf_count, 3);
   ASSERT_TRUE(t.stem_height_m && t.plant_height_m && t.stem_diameter_cylinder_m);
   // Soil to the top collar, 100 mm; the base is found within a few mm (skeleton extension).
@@ -150,7 +158,7 @@ TEST(PlantTraitsMeasure, MissingStemGivesNullsWithReasons) {
   MergedCloud cloud;
   cloud.points_base = pts;
   const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil);
-  const PlantTraits t = measurePlantTraits(cloud, seg, {});
+  const PlantTraits t = measurePlantTraits(cloud, seg, {}, squareTipTraits());
   EXPECT_EQ(t.leaf_count, 1);
   EXPECT_FALSE(t.stem_height_m);
   EXPECT_FALSE(t.stem_diameter_m);
@@ -187,13 +195,13 @@ TEST(PlantTraitsMeasure, ViewOriginsAreTheCameraCentres) {
 TEST(PlantTraitsMeasure, SimulatedV4PlantNearTruth) {
   core::testing::TempDir dir("traits");
   const auto c = core::testing::simulateCase(core::testing::simParams(devices::sim::GrowthStage::V4), 6, dir.path());
-  MergedCloud merged = recoverMixedPixels(mergeViews(c.session, {}), viewGeometry(c.session)).cloud;
-  const CropResult crop = cropToWorkspace(merged, c.session.manifest.workspace);
-  const StemLeafSegmentation seg = segmentStemLeaves(crop.plant, crop.soil_height_m);
-  const PlantTraits t = measurePlantTraits(crop.plant, seg, viewOrigins(c.session.manifest));
+  NullProgress quiet;
+  const auto out = runPipeline(c.session, PipelineParams{}, quiet);
+  ASSERT_TRUE(out.ok());
+  const PlantTraits& t = out->traits.traits;
   const PlantTruth& truth = c.plant.truth;
   ASSERT_EQ(t.leaf_count, truth.leaf_count);
-  // Leaves are numbered bottom to top in both; the benchmark's median error is 4 %.
+  // Leaves are numbered bottom to top in both; the benchmark's median error is 5-6 %.
   std::vector<double> errors;
   for (int k = 0; k < truth.leaf_count; ++k) {
     ASSERT_TRUE(t.leaves[k].length_m);
@@ -205,7 +213,7 @@ TEST(PlantTraitsMeasure, SimulatedV4PlantNearTruth) {
   ASSERT_TRUE(t.stem_height_m && t.plant_height_m && t.stem_diameter_m);
   EXPECT_NEAR(*t.stem_height_m, truth.stem_height_m, 0.12 * truth.stem_height_m);
   EXPECT_NEAR(*t.plant_height_m, truth.plant_height_m, 0.05 * truth.plant_height_m);
-  // Benchmark: silhouette diameters within about 2.5 mm (75th percentile 3 mm).
+  // Benchmark: silhouette diameters within 1.8 mm (median), 75th percentile 2.7 mm.
   EXPECT_NEAR(*t.stem_diameter_m, truth.stem_diameter_m, 0.004);
 }
 

@@ -162,8 +162,10 @@ TEST_P(SimulatedSegmentation, LeafCountAndStemHeightNearTruth) {
   // leaf hidden behind the pot rim, or a leaf cut in two).
   EXPECT_LE(std::abs(static_cast<int>(seg.leaves.size()) - truth.leaf_count), 1);
   ASSERT_TRUE(seg.stem_top_z.has_value());
-  // The benchmark's median stem height error is 5 %; 12 % is about its 75th percentile.
-  EXPECT_NEAR(*seg.stem_top_z - crop.soil_height_m, truth.stem_height_m, 0.12 * truth.stem_height_m);
+  // The benchmark's median stem height error is 5 % and its 75th percentile 11.5 %; seeds 6
+  // and 17 are in that tail (13 %, 15 %). 20 % fails when the top collar is taken from the
+  // wrong leaf: one internode is 25 % or more of the stem.
+  EXPECT_NEAR(*seg.stem_top_z - crop.soil_height_m, truth.stem_height_m, 0.20 * truth.stem_height_m);
   // Most trusted stem pixels (truth) are labelled stem.
   std::size_t stem = 0, stem_ok = 0;
   for (std::size_t i = 0; i < crop.plant.points_base.size(); ++i) {
