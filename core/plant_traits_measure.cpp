@@ -126,23 +126,38 @@ double circleFitRadius(const std::vector<Eigen::Vector3d>& pts, const StemAxis& 
   return r > 0 && r < 0.05 ? r : 0;
 }
 
-/// Angular pixel pitch of each view: median angle between the rays of horizontally adjacent
-/// pixels (pixel indices differing by one) that both returned a point.
-std::vector<double> pixelPitch(const MergedCloud& cloud, const std::vector<Eigen::Vector3d>& origins) {
-  std::vector<std::vector<double>> angles(origins.size());
-  std::map<std::pair<int, std::uint32_t>, std::size_t> at;
-  for (std::size_t i = 0; i < cloud.points_base.size(); ++i) at[{cloud.view_index[i], cloud.pixel_index[i]}] = i;
-  for (const auto& [key, i] : at) {
-    const auto next = at.find({key.first, key.second + 1});
-    if (next == at.end() || static_cast<std::size_t>(key.first) >= origins.size()) continue;
-    const Eigen::Vector3d o = origins[key.first];
-    const Eigen::Vector3d a = (cloud.points_base[i].cast<double>() - o).normalized();
-    const Eigen::Vector3d b = (cloud.points_base[next->second].cast<double>() - o).normalized();
-    angles[key.first].push_back(std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
+/// Samples of view `v` whose rays may pass within `reach` of the axis: a cheap test without
+/// square roots (such a ray leaves the plane through the camera and the axis at most
+/// reach / (axis distance - reach) in angle), which most of an image's pixels fail.
+std::vector<std::size_t> raysNearAxis(const MergedCloud& cloud, std::size_t v, const Eigen::Vector3d& o,
+                                      const StemAxis& axis, double reach) {
+  std::vector<std::size_t> near;
+  const Eigen::Vector3d to_axis = axis.point_base - o;
+  const double axis_distance = (to_axis - to_axis.dot(axis.direction) * axis.direction).norm();
+  if (axis_distance <= 2 * reach) return near;
+  const Eigen::Vector3d plane_normal = to_axis.cross(axis.direction).normalized();
+  const double max_sine = 1.1 * reach / (axis_distance - reach);
+  for (std::size_t i = 0; i < cloud.points_base.size(); ++i) {
+    if (cloud.view_index[i] != v) continue;
+    const Eigen::Vector3d dq = cloud.points_base[i].cast<double>() - o;
+    const double across = plane_normal.dot(dq);
+    if (across * across <= max_sine * max_sine * dq.squaredNorm()) near.push_back(i);
   }
-  std::vector<double> pitch;
-  for (auto& a : angles) pitch.push_back(median(a));
-  return pitch;
+  return near;
+}
+
+/// Angular pixel pitch among `samples` (indices in image order): median angle between the
+/// rays of horizontally adjacent pixels that both returned a point; 0 when none are.
+double pixelPitch(const MergedCloud& cloud, const std::vector<std::size_t>& samples, const Eigen::Vector3d& o) {
+  std::vector<double> angles;
+  for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
+    const std::size_t i = samples[k], j = samples[k + 1];
+    if (cloud.pixel_index[j] != cloud.pixel_index[i] + 1) continue;
+    const Eigen::Vector3d a = (cloud.points_base[i].cast<double>() - o).normalized();
+    const Eigen::Vector3d b = (cloud.points_base[j].cast<double>() - o).normalized();
+    angles.push_back(std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
+  }
+  return median(angles);
 }
 
 /// Silhouette diameter (see StemDiameterMethod::Silhouette) over the axial band [z0, z1].
@@ -151,18 +166,19 @@ std::optional<double> silhouetteDiameter(const MergedCloud& cloud, const StemLea
                                          float min_conf) {
   if (cloud.pixel_index.size() != cloud.points_base.size() || !seg.stem) return std::nullopt;
   const StemAxis& axis = *seg.stem;
-  const std::vector<double> pitch = pixelPitch(cloud, origins);
   const bool has_conf = cloud.confidence.size() == cloud.points_base.size();
   std::vector<double> per_view;
   for (std::size_t v = 0; v < origins.size(); ++v) {
-    if (!(pitch[v] > 0)) continue;
     const Eigen::Vector3d o = origins[v];
+    // Candidates within a generous reach (the pixel size is not known yet).
+    const std::vector<std::size_t> near = raysNearAxis(cloud, v, o, axis, axis.radius_m + 0.02);
+    const double pitch = pixelPitch(cloud, near, o);
+    if (!(pitch > 0)) continue;
     const double axis_range = (axis.pointAtHeight(0.5 * (z0 + z1)) - o).norm();
-    const double p = axis_range * pitch[v];
+    const double p = axis_range * pitch;
     const double reach = axis.radius_m + 0.5 * p + 0.002;
     std::map<int, double> rows;  // axial row -> summed pixel area
-    for (std::size_t i = 0; i < cloud.points_base.size(); ++i) {
-      if (cloud.view_index[i] != v) continue;
+    for (std::size_t i : near) {
       const Eigen::Vector3d q = cloud.points_base[i].cast<double>();
       const double range = (q - o).norm();
       const Eigen::Vector3d u = (q - o) / range;
