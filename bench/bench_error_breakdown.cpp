@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   core::NullProgress quiet;
 
   std::vector<double> oracle_trusted, oracle_all, oracle_whorl, pipeline_err, pipeline_whorl;
-  std::vector<double> stem_err, reach_min, reach_max, base_dz_mm, base_dr_mm, diameter_mm;
+  std::vector<double> stem_err, reach_min, reach_max, base_dz_mm, base_dr_mm, diameter_mm, width_err, area_err;
   const std::vector<float> kConf = {0.5f, 0.3f, 0.1f, 0.0f};
   std::vector<std::vector<double>> reach_near(kConf.size());
   int missed = 0, missed_whorl = 0, spurious = 0, truth_total = 0;
@@ -177,6 +177,8 @@ int main(int argc, char** argv) {
       if (!lm.length_m) continue;
       const double e = (*lm.length_m - lt.length_m) / lt.length_m * 100;
       if (m.truth_index != static_cast<int>(truth->leaves.size())) {
+        if (lm.width_m) width_err.push_back((*lm.width_m - lt.width_m) / lt.width_m * 100);
+        if (lm.area_m2) area_err.push_back((*lm.area_m2 - lt.area_m2) / lt.area_m2 * 100);
         base_dz_mm.push_back((lm.base_base.z() - lt.base_base.z()) * 1000);
         base_dr_mm.push_back((lm.base_base - lt.base_base).head<2>().norm() * 1000);
       }
@@ -218,6 +220,8 @@ int main(int argc, char** argv) {
   printSigned("pipeline, collared leaves", pipeline_err);
   printSigned("pipeline, whorl", pipeline_whorl);
   printSigned("pipeline, stem height", stem_err);
+  printSigned("pipeline, collared leaf width", width_err);
+  printSigned("pipeline, collared leaf area", area_err);
   printSigned("pipeline, collared base z error (mm, not %)", base_dz_mm);
   printSigned("pipeline, collared base xy distance (mm, not %)", base_dr_mm);
   printSigned("pipeline, stem diameter error (mm, not %)", diameter_mm);
