@@ -22,29 +22,11 @@
 #include "devices/sim/maize_plant.h"
 #include "devices/sim/scene.h"
 #include "devices/sim/session_simulator.h"
+#include "tests/support/temp_dir.h"
 
 namespace phenoarm::core::testing {
 
-/// A unique temporary folder, removed with its contents.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    path_ = std::filesystem::temp_directory_path() /
-            ("phenoarm_" + tag + "_" + std::to_string(::getpid()) + "_" +
-             std::to_string(std::random_device{}()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using phenoarm::testing::TempDir;
 
 /// A simulated session loaded back, with its truth label images and the plant's mesh.
 struct SimCase {
