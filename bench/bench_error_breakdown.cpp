@@ -178,6 +178,9 @@ int main(int argc, char** argv) {
       const double e = (*lm.length_m - lt.length_m) / lt.length_m * 100;
       if (m.truth_index != static_cast<int>(truth->leaves.size())) {
         if (lm.width_m) width_err.push_back((*lm.width_m - lt.width_m) / lt.width_m * 100);
+        if (opt.verbose && lm.width_m && std::abs(*lm.width_m - lt.width_m) > 0.5 * lt.width_m)
+          std::printf("   plant %d leaf %d: width %.1f mm, truth %.1f mm (length %.0f mm, %zu points)\n", i, m.truth_index,
+                      *lm.width_m * 1000, lt.width_m * 1000, lt.length_m * 1000, lm.points);
         if (lm.area_m2) area_err.push_back((*lm.area_m2 - lt.area_m2) / lt.area_m2 * 100);
         base_dz_mm.push_back((lm.base_base.z() - lt.base_base.z()) * 1000);
         base_dr_mm.push_back((lm.base_base - lt.base_base).head<2>().norm() * 1000);

@@ -19,7 +19,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(StemTrunkParams, max_tilt_rad, i
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(GeodesicBranchParams, neighbour_radius_m, level_m, min_branch_m, root_band_m, min_points)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(LeafSkeletonParams, method, thesis_polynomial_order, neighbour_radius_m, slice_m, smoothing_passes, max_gap_m, root_band_m, stem_touch_margin_m, max_base_extension_m, base_inward_weight, max_tip_extension_m, tip_ray_tolerance_m, tip_ray_max_gap_m, tip_allowance_m)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SegmentationParams, method, min_confidence, soil_margin_m, cluster_tolerance_m, min_leaf_points, min_detached_leaf_points, thesis_bin_m, thesis_stem_half_width_m, thesis_min_cluster_points, trunk, branches, skeleton, min_leaf_reach_m, whorl_min_elevation_rad, max_attach_gap_m, fragment_gap_m, fragment_max_points, min_collar_reach_m)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TraitsParams, skeleton, diameter_method, min_confidence, width_slice_m, normal_radius_m, diameter_band_fraction, whorl_base_above_collar_m)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TraitsParams, skeleton, diameter_method, min_confidence, width_slice_m, width_edge_allowance_m, normal_radius_m, diameter_band_fraction, whorl_base_above_collar_m)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PipelineParams, remove_flying_pixels, flying_pixels, merge, crop, statistical_outlier_removal, statistical_outliers, radius_outlier_removal, radius_outliers, refine_views_icp, icp, segmentation, traits)
 
 nlohmann::json pipelineParamsToJson(const PipelineParams& params) { return params; }

@@ -37,7 +37,7 @@ struct WidthProfile {
 };
 
 WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::vector<Eigen::Vector3d>& skel,
-                          double length, double slice) {
+                          double length, double slice, double edge_allowance) {
   const int bins = std::max(1, static_cast<int>(std::ceil(length / slice)));
   std::vector<std::vector<Eigen::Vector3d>> offsets(bins);
   for (const Eigen::Vector3d& p : pts) {
@@ -56,7 +56,7 @@ WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::ve
     std::vector<double> u;
     for (const auto& o : offsets[b]) u.push_back(o.dot(across));
     std::sort(u.begin(), u.end());
-    w[b] = spanEstimate(u);
+    w[b] = spanEstimate(u) + edge_allowance;
   }
   // Widest slice after a 3-slice median, so one stray point does not set the width.
   for (int b = 0; b < bins; ++b) {
@@ -288,7 +288,7 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     const Eigen::Vector3d chord = lt.tip_base - lt.base_base;
     lt.inclination_rad = std::atan2(chord.z(), chord.head<2>().norm());
     lt.azimuth_rad = std::atan2(chord.y(), chord.x());
-    const WidthProfile prof = widthProfile(lpd, poly, skel->length_m, params.width_slice_m);
+    const WidthProfile prof = widthProfile(lpd, poly, skel->length_m, params.width_slice_m, params.width_edge_allowance_m);
     if (prof.max_width > 0) {
       lt.width_m = prof.max_width;
       lt.area_m2 = prof.area;

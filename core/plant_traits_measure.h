@@ -34,6 +34,10 @@ struct TraitsParams {
   float min_confidence = 0.5f;
   /// Slices along the skeleton for the width profile (width = widest slice, area = integral).
   double width_slice_m = 0.01;
+  /// Added to each slice's width: a pixel straddling the blade's margin is mixed and
+  /// filtered, so the trusted samples stop about half a pixel inside each margin (one
+  /// SR4000 pixel is 3 mm at 0.7 m).
+  double width_edge_allowance_m = 0.003;
   /// Points within this distance of the leaf centre give its surface normal (local PCA).
   double normal_radius_m = 0.015;
   /// The stem diameter is measured over this fraction of the stem height around mid-height.

@@ -44,10 +44,12 @@ Seedling seedling() {
   return s;
 }
 
-/// The analytic ribbons end square at full width: no allowance for an unseen tapering tip.
-TraitsParams squareTipTraits() {
+/// The analytic ribbons end square at full width and keep every margin sample: no allowance
+/// for an unseen tapering tip or for filtered mixed margin pixels.
+TraitsParams analyticTraits() {
   TraitsParams params;
   params.skeleton.tip_allowance_m = 0;
+  params.width_edge_allowance_m = 0;
   return params;
 }
 
@@ -62,7 +64,7 @@ TEST(PlantTraitsMeasure, AnalyticSeedling) {
   MergedCloud cloud;
   cloud.points_base = s.points;
   const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
-  const PlantTraits t = measurePlantTraits(cloud, seg, {}, squareTipTraits());
+  const PlantTraits t = measurePlantTraits(cloud, seg, {}, analyticTraits());
   ASSERT_EQ(t.leaf_count, 3);
   ASSERT_TRUE(t.stem_height_m && t.plant_height_m && t.stem_diameter_cylinder_m);
   // Soil to the top collar, 100 mm; the base is found within a few mm (skeleton extension).
@@ -158,7 +160,7 @@ TEST(PlantTraitsMeasure, MissingStemGivesNullsWithReasons) {
   MergedCloud cloud;
   cloud.points_base = pts;
   const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil);
-  const PlantTraits t = measurePlantTraits(cloud, seg, {}, squareTipTraits());
+  const PlantTraits t = measurePlantTraits(cloud, seg, {}, analyticTraits());
   EXPECT_EQ(t.leaf_count, 1);
   EXPECT_FALSE(t.stem_height_m);
   EXPECT_FALSE(t.stem_diameter_m);
