@@ -46,6 +46,7 @@ Options parseOptions(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--distance")) o.distance_m = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--look-at")) o.look_at_m = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--tip-allowance")) o.pipeline.traits.skeleton.tip_allowance_m = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--whorl-tip-allowance")) o.pipeline.traits.whorl_tip_allowance_m = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--max-tip-extension"))
       o.pipeline.traits.skeleton.max_tip_extension_m = std::atof(argv[i + 1]);
   }

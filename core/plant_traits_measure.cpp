@@ -261,15 +261,17 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
       hint.stem = seg.stem;
     }
     const RaySamples* ray_ptr = rays.points_base.empty() ? nullptr : &rays;
+    LeafSkeletonParams skeleton_params = params.skeleton;
+    if (leaf.whorl) skeleton_params.tip_allowance_m = params.whorl_tip_allowance_m;
     // Reuse the midrib the segmentation traced when it traced it the same way.
     Result<LeafSkeleton> skel = makeError(ErrorCode::InvalidInput, "not traced");
     if (leaf.midrib_base.size() >= 2 && !hint.anchor_base && params.skeleton.method == SkeletonMethod::Geodesic) {
       LeafMidrib midrib;
       midrib.polyline_base = leaf.midrib_base;
       midrib.points_used = leaf.points.size();
-      skel = completeLeafSkeleton(midrib, hint, params.skeleton, ray_ptr);
+      skel = completeLeafSkeleton(midrib, hint, skeleton_params, ray_ptr);
     } else {
-      skel = fitLeafSkeleton(lp, hint, params.skeleton, ray_ptr);
+      skel = fitLeafSkeleton(lp, hint, skeleton_params, ray_ptr);
     }
     if (!skel) {
       traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no skeleton (" + skel.error().message +

@@ -45,6 +45,11 @@ struct TraitsParams {
   /// The whorl leaf's base lies this far above the top collar on the axis (where it leaves
   /// the sheath of the top collared leaf).
   double whorl_base_above_collar_m = 0.002;
+  /// The whorl leaf's tip allowance instead of skeleton.tip_allowance_m: rolled, it looks
+  /// narrower than a flat blade, so more of its tapering tip is below two pixels wide.
+  /// bench-error-breakdown (seeds 5000+, not the benchmark's): whorls came out 3.5 % short
+  /// with 10 mm, 1.8 % long with 20 mm (|error| median 7.0 -> 3.3 %).
+  double whorl_tip_allowance_m = 0.020;
 };
 
 /// Camera centre of each view in the base frame (T_base_flange * T_flange_tof), in the

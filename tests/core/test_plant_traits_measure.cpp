@@ -50,6 +50,7 @@ TraitsParams analyticTraits() {
   TraitsParams params;
   params.skeleton.tip_allowance_m = 0;
   params.width_edge_allowance_m = 0;
+  params.whorl_tip_allowance_m = 0;
   return params;
 }
 
