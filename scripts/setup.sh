@@ -9,6 +9,8 @@ packages=(
   # libraries (see docs/ and ../shared/docs/qt6-vtk-pcl-on-debian12.md)
   qt6-base-dev libqt6opengl6-dev libvtk9-dev libpcl-dev libopencv-dev
   libeigen3-dev libboost-dev nlohmann-json3-dev libgtest-dev
+  # the real DSLR backend (devices/dslr/gphoto2_dslr.cpp)
+  libgphoto2-dev
   # GLCM reference tests and bench (scikit-image's graycomatrix/graycoprops)
   python3-skimage
   # headless GUI runs and screenshots

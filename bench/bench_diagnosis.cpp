@@ -1,0 +1,280 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Leaf-diagnosis benchmark on simulated DSLR images: seeded healthy and infected plants
+// (severity from mild to strong, half of the infected with symptoms only near the leaf base),
+// each imaged on several leaves and days; trained on the even plants, tested on the odd ones.
+// Prints accuracy per leaf image and per plant for the thesis's single centre window and for
+// windows along the leaf, per severity, next to the thesis's 87.8 %, and the time of feature
+// extraction and of the GLCM on a 512 x 512 window (against scikit-image when installed).
+//
+// usage: bench-diagnosis [plants_per_class=24] [leaves_per_plant=2] [days=3] [seed=1]
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/diagnosis.h"
+#include "core/glcm.h"
+#include "core/haralick_features.h"
+#include "devices/dslr/sim_dslr.h"
+#include "devices/sim/seeded_random.h"
+#include "tests/core/skimage_reference.h"
+#include "tests/support/temp_dir.h"
+
+using namespace phenoarm;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct Shot {
+  int plant = 0;
+  bool infected = false;
+  double severity = 0;
+  bool base_only = false;
+  core::Image8 rgb;
+};
+
+const char* severityBin(double s) {
+  return s < 0.25 ? "mild (<0.25)" : s < 0.6 ? "moderate" : "strong (>=0.6)";
+}
+
+struct Counts {
+  int right = 0, total = 0;
+  void add(bool ok) {
+    right += ok;
+    ++total;
+  }
+  double pct() const { return total ? 100.0 * right / total : 0.0; }
+};
+
+void evaluate(const char* label, const std::vector<Shot>& shots,
+              const core::DiagnosisParams& params, int plants) {
+  // Features once; train on even plants' windows.
+  core::TrainingSet train;
+  train.classes = {"healthy", "infected"};
+  double feat_ms = 0;
+  int feat_n = 0;
+  std::vector<core::Result<core::LeafTexture>> textures;
+  textures.reserve(shots.size());
+  for (const auto& s : shots) {
+    const auto t0 = Clock::now();
+    textures.push_back(core::extractLeafTexture(s.rgb, params));
+    feat_ms += msSince(t0);
+    ++feat_n;
+  }
+  int failed = 0;
+  std::string first_failure;
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    if (!textures[i]) {
+      if (failed++ == 0) first_failure = textures[i].error().message;
+      continue;
+    }
+    if (shots[i].plant % 2 != 0) continue;
+    if (train.feature_names.empty()) train.feature_names = textures[i]->feature_names;
+    for (const auto& f : textures[i]->features) {
+      train.x.push_back(f);
+      train.y.push_back(shots[i].infected ? 1 : 0);
+    }
+    ++train.images;
+  }
+  auto model = core::trainDiagnosis(train, params);
+  if (!model) {
+    std::printf("%s: training failed: %s\n", label, model.error().message.c_str());
+    return;
+  }
+  Counts leaf_all, healthy_leaf;
+  std::map<std::string, Counts> leaf_sev, plant_sev_p, plant_sev_l;
+  std::map<bool, Counts> leaf_base;
+  std::map<int, std::vector<core::LeafDiagnosis>> by_plant;
+  std::map<int, const Shot*> plant_info;
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    const auto& s = shots[i];
+    if (s.plant % 2 == 0 || !textures[i]) continue;
+    core::LeafDiagnosis d;
+    for (const auto& f : textures[i]->features)
+      d.window_posteriors.push_back(model->classifier.posterior(f));
+    d.posterior = core::combinePosteriors(d.window_posteriors, params.combine_windows).value();
+    d.p_positive = d.posterior[1];
+    d.positive = d.p_positive > 0.5;
+    const bool ok = d.positive == s.infected;
+    leaf_all.add(ok);
+    if (s.infected) {
+      leaf_sev[severityBin(s.severity)].add(ok);
+      leaf_base[s.base_only].add(ok);
+    } else {
+      healthy_leaf.add(ok);
+    }
+    by_plant[s.plant].push_back(std::move(d));
+    plant_info[s.plant] = &s;
+  }
+  Counts plant_p, plant_l, healthy_p, healthy_l;
+  for (const auto& [plant, leaves] : by_plant) {
+    const Shot& s = *plant_info[plant];
+    const auto p = core::diagnosePlant(*model, leaves, core::PosteriorCombination::MeanProbability);
+    const auto l =
+        core::diagnosePlant(*model, leaves, core::PosteriorCombination::MeanLogProbability);
+    const bool okp = p->positive == s.infected, okl = l->positive == s.infected;
+    plant_p.add(okp);
+    plant_l.add(okl);
+    if (s.infected) {
+      plant_sev_p[severityBin(s.severity)].add(okp);
+      plant_sev_l[severityBin(s.severity)].add(okl);
+    } else {
+      healthy_p.add(okp);
+      healthy_l.add(okl);
+    }
+  }
+  std::printf("\n== %s ==\n", label);
+  std::printf(
+      "  features: %.1f ms per image (segmentation + windows + GLCM + Haralick), %d of %zu "
+      "images without a usable window\n",
+      feat_ms / feat_n, failed, shots.size());
+  if (failed > 0) std::printf("    (first: %s)\n", first_failure.c_str());
+  std::printf("  train: %ld images, %zu windows, %zu features per window; test plants: %zu of %d\n",
+              train.images, train.x.size(), train.feature_names.size(), by_plant.size(),
+              2 * plants);
+  std::printf("  per leaf image : accuracy %5.1f %% (n=%d); healthy correct %5.1f %%\n",
+              leaf_all.pct(), leaf_all.total, healthy_leaf.pct());
+  for (const auto& [bin, c] : leaf_sev)
+    std::printf("      infected %-15s %5.1f %% (n=%d)\n", bin.c_str(), c.pct(), c.total);
+  std::printf(
+      "      infected, symptoms over whole view %5.1f %% (n=%d); base only %5.1f %% (n=%d)\n",
+      leaf_base[false].pct(), leaf_base[false].total, leaf_base[true].pct(), leaf_base[true].total);
+  std::printf(
+      "  per plant, mean probability    : accuracy %5.1f %% (n=%d); healthy correct %5.1f %%\n",
+      plant_p.pct(), plant_p.total, healthy_p.pct());
+  for (const auto& [bin, c] : plant_sev_p)
+    std::printf("      infected %-15s %5.1f %% (n=%d)\n", bin.c_str(), c.pct(), c.total);
+  std::printf(
+      "  per plant, mean log probability: accuracy %5.1f %% (n=%d); healthy correct %5.1f %%\n",
+      plant_l.pct(), plant_l.total, healthy_l.pct());
+  for (const auto& [bin, c] : plant_sev_l)
+    std::printf("      infected %-15s %5.1f %% (n=%d)\n", bin.c_str(), c.pct(), c.total);
+}
+
+void benchGlcm() {
+  // 512 x 512 window, 32 levels, distance 1, 4 angles: the benchmark setting.
+  const int n = 512, levels = 32;
+  devices::sim::SeededRandom rng(5);
+  core::Image8 img = core::Image8::zeros(n, n, 1);
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const double v = 0.5 + 0.3 * std::sin(y * 0.7) + rng.normal(0, 0.12);
+      img.at(x, y) =
+          static_cast<std::uint8_t>(std::clamp(static_cast<int>(v * levels), 0, levels - 1));
+    }
+  }
+  core::GlcmParams p;
+  p.levels = levels;
+  const int reps = 50;
+  double sink = 0;
+  const auto t0 = Clock::now();
+  for (int r = 0; r < reps; ++r) {
+    auto g = core::computeGlcm(img, p);
+    sink += core::textureDescriptor(*g).values[2];
+  }
+  const double ours = msSince(t0) / reps;
+  std::printf(
+      "GLCM + 13 Haralick features, 512 x 512, 32 levels, 4 angles: %.2f ms per window (target <= "
+      "2 ms)%s\n",
+      ours, sink > 0 ? "" : " ");
+  if (!testing::skimageAvailable()) {
+    std::printf("  scikit-image not installed (apt-get install python3-skimage): no ratio\n");
+    return;
+  }
+  testing::TempDir dir("bench_glcm");
+  std::string error;
+  auto ref = testing::runSkimageReference(dir.path(), img, p, error, 20, false);
+  if (!ref || !ref->contains("seconds_per_call")) {
+    std::printf("  scikit-image run failed: %s\n", error.c_str());
+    return;
+  }
+  const double sk = (*ref)["seconds_per_call"].get<double>() * 1000.0;
+  std::printf(
+      "  scikit-image %s graycomatrix + 6 graycoprops on the same input: %.2f ms -> ours is %.1fx "
+      "faster "
+      "(target >= 10x)\n",
+      (*ref)["skimage_version"].get<std::string>().c_str(), sk, sk / ours);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int plants = argc > 1 ? std::atoi(argv[1]) : 24;
+  const int leaves = argc > 2 ? std::atoi(argv[2]) : 2;
+  const int days = argc > 3 ? std::atoi(argv[3]) : 3;
+  const std::uint64_t seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
+  if (plants < 2 || leaves < 1 || days < 1) {
+    std::fprintf(stderr,
+                 "usage: bench-diagnosis [plants_per_class>=2] [leaves>=1] [days>=1] [seed]\n");
+    return 2;
+  }
+  benchGlcm();
+
+  // Plants: even index trains, odd tests. Infected severities uniform in [0.05, 1]; half of
+  // the infected plants show symptoms only on the base-side 25-60 % of the view.
+  devices::sim::SeededRandom rng(seed);
+  std::vector<Shot> shots;
+  const auto t0 = Clock::now();
+  devices::SimDslr dslr;
+  for (int i = 0; i < 2 * plants; ++i) {
+    const bool infected = i >= plants;
+    const int plant = i;
+    const double severity = infected ? rng.uniform(0.05, 1.0) : 0.0;
+    const bool base_only = infected && rng.uniform(0, 1) < 0.5;
+    for (int l = 0; l < leaves; ++l) {
+      devices::SimLeafAppearance a;
+      a.seed = seed * 1000003 + static_cast<std::uint64_t>(i) * 101 + l;
+      a.infected = infected;
+      // Leaves of one plant differ a little in severity; the base-only extent is per leaf.
+      a.severity = infected ? std::clamp(severity * rng.uniform(0.8, 1.2), 0.0, 1.0) : 0.0;
+      a.extent = base_only ? rng.uniform(0.25, 0.6) : 1.0;
+      dslr.setLeaf(a);
+      for (int d = 0; d < days; ++d) {
+        auto img = dslr.capture();
+        shots.push_back({plant, infected, severity, base_only, std::move(img->rgb)});
+      }
+    }
+  }
+  std::printf(
+      "rendered %zu simulated leaf images (%d plants x %d leaves x %d days, %dx%d px) in %.1f s\n",
+      shots.size(), 2 * plants, leaves, days, shots.front().rgb.width, shots.front().rgb.height,
+      msSince(t0) / 1000);
+  int whole = 0, base = 0;
+  for (std::size_t i = 0; i < shots.size(); i += static_cast<std::size_t>(leaves * days)) {
+    if (shots[i].infected) (shots[i].base_only ? base : whole)++;
+  }
+  std::printf("infected plants: %d with symptoms over the whole view, %d near the base only\n",
+              whole, base);
+  std::printf("thesis (single centre window, Gaussian naive Bayes, 3 days averaged): 87.8 %%\n");
+
+  // The thesis's setting first, then one change at a time towards phenoarm's defaults.
+  core::DiagnosisParams thesis;
+  thesis.windows.layout = core::WindowLayout::Centre;
+  thesis.normalise_brightness = false;
+  thesis.per_angle_features = false;
+  thesis.glcm.distances = {1};
+  thesis.combine_windows = core::PosteriorCombination::MeanProbability;  // one window: no effect
+  evaluate("single centre window, raw grey, angle-averaged, d = 1 (thesis)", shots, thesis, plants);
+  core::DiagnosisParams p = thesis;
+  p.normalise_brightness = true;
+  evaluate("single centre window, brightness-normalised", shots, p, plants);
+  p = thesis;
+  p.windows.layout = core::WindowLayout::AlongLeaf;
+  evaluate("5 windows along the leaf, windows by mean probability, raw grey", shots, p, plants);
+  p.combine_windows = core::PosteriorCombination::MeanLogProbability;
+  evaluate("5 windows along the leaf, windows by mean log probability, raw grey", shots, p, plants);
+  p.normalise_brightness = true;
+  evaluate("  + brightness-normalised", shots, p, plants);
+  p.per_angle_features = true;
+  evaluate("  + per-angle features", shots, p, plants);
+  p.glcm.distances = {1, 3};
+  evaluate("  + distances 1 and 3 (= phenoarm's DiagnosisParams defaults)", shots, p, plants);
+  return 0;
+}

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/gaussian_naive_bayes.h"
+#include "core/glcm.h"
+#include "core/image8.h"
+#include "core/leaf_image_segmentation.h"
+#include "core/result.h"
+#include "core/texture_windows.h"
+
+namespace phenoarm::core {
+
+/// How several posteriors (windows of a leaf; leaves and days of a plant) become one.
+enum class PosteriorCombination {
+  /// Mean of the probabilities (soft voting): bounded influence of any one observation, so
+  /// one odd window or leaf cannot outvote the rest; but a few clearly symptomatic windows
+  /// near the leaf base are diluted by the healthy-looking rest of the leaf.
+  MeanProbability,
+  /// Mean of the log posteriors, renormalised (a geometric mean; a probability that
+  /// underflowed is floored at 1e-300): each observation is evidence of equal weight, and a
+  /// confident one counts fully. The default: on bench-diagnosis's simulated leaves (severity
+  /// 0.05-1, half with symptoms only near the base) it was the better or equal rule for
+  /// windows (per leaf 87 % against 77 %) and for plants (90 % against 80 % with the centre
+  /// window, equal with windows along the leaf). Its risk is an over-confident outlier, which
+  /// naive Bayes produces with correlated features; watch it on real data.
+  MeanLogProbability,
+};
+
+/// Everything between a colour image and a feature vector. Stored in the model file, since
+/// a model is only valid with the extraction it was trained with.
+struct DiagnosisParams {
+  LeafSegmentationParams segmentation;
+  TextureWindowParams windows;
+  /// Levels, distances, angles; always symmetric and normalised. Distances 1 and 3 px (0.2
+  /// and 0.6 mm at the sim's scale): 3 reaches across a streak's edge; bench-diagnosis had
+  /// them ahead of 1 alone (the thesis's setting).
+  GlcmParams glcm = [] {
+    GlcmParams g;
+    g.distances = {1, 3};
+    return g;
+  }();
+  /// Scale each window's grey values so that their mean over the leaf is 128 before
+  /// quantising. Removes the overall lighting gain (the sim's +-25 %, sun or flash changes in
+  /// the station), which otherwise moves every grey-level feature; contrast relative to the
+  /// mean, which the streaks make, is kept. The thesis used raw grey levels (false).
+  bool normalise_brightness = true;
+  /// Features of each direction separately instead of their mean (textureDescriptor's
+  /// per_angle): windows are aligned with the leaf, so "across the veins" is one fixed angle.
+  /// On in bench-diagnosis's best setting; the thesis averaged over directions (false).
+  bool per_angle_features = true;
+  PosteriorCombination combine_windows = PosteriorCombination::MeanLogProbability;
+};
+
+/// The texture of one leaf image: one descriptor per window.
+struct LeafTexture {
+  LeafImageSegmentation segmentation;
+  std::vector<TextureWindow> windows;  ///< in the order of `features`
+  std::vector<std::string> feature_names;
+  std::vector<std::vector<double>> features;  ///< [window][feature], angle-averaged Haralick
+};
+
+/// Segments the leaf, cuts the windows and computes their Haralick descriptors (grey levels
+/// quantised uniformly, pairs counted inside the leaf mask only). Fails as segmentLeafImage
+/// and extractTextureWindows do.
+Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams& params = {});
+
+/// Combines posteriors (each over the same classes, summing to 1) by `rule`; the result sums
+/// to 1. Fails with InvalidInput for no posteriors or posteriors of different lengths.
+Result<std::vector<double>> combinePosteriors(const std::vector<std::vector<double>>& posteriors,
+                                              PosteriorCombination rule);
+
+/// A trained diagnosis: the classifier and the extraction it expects.
+struct DiagnosisModel {
+  static constexpr int kSchemaVersion = 1;
+  GaussianNaiveBayes classifier;
+  DiagnosisParams params;
+  std::string positive_class = "infected";  ///< the class a positive call names
+  long training_images = 0;
+};
+
+/// The call for one leaf image.
+struct LeafDiagnosis {
+  std::vector<double> posterior;  ///< per class of the model, windows combined
+  std::vector<std::vector<double>> window_posteriors;
+  double p_positive = 0;  ///< posterior of the model's positive class
+  bool positive = false;  ///< p_positive > 0.5
+  LeafTexture texture;
+};
+
+/// Diagnoses one leaf image with `model`.
+Result<LeafDiagnosis> diagnoseLeaf(const DiagnosisModel& model, const Image8& rgb);
+
+/// The per-plant call: the leaves' posteriors (all leaves of all sampling days, each
+/// weighted equally) combined by `rule`.
+struct PlantDiagnosis {
+  std::vector<double> posterior;
+  double p_positive = 0;
+  bool positive = false;
+  std::size_t leaves = 0;
+};
+Result<PlantDiagnosis> diagnosePlant(
+    const DiagnosisModel& model, const std::vector<LeafDiagnosis>& leaves,
+    PosteriorCombination rule = PosteriorCombination::MeanLogProbability);
+
+/// Labelled texture samples for training: one row per window, labelled with its image's class.
+struct TrainingSet {
+  std::vector<std::string> classes;
+  std::vector<std::string> feature_names;
+  std::vector<std::vector<double>> x;
+  std::vector<int> y;
+  long images = 0;
+  std::vector<std::string> skipped;  ///< images without a usable leaf, with the reason
+};
+
+/// Adds the windows of one image of class `label` to `set` (an image whose leaf is not found
+/// goes to `skipped`, not an error).
+void addTrainingImage(TrainingSet& set, const Image8& rgb, int label, const std::string& name,
+                      const DiagnosisParams& params);
+
+/// Trains from a folder with one subfolder per class ("healthy/", "infected/") holding PNG,
+/// JPEG or TIFF leaf images; classes are the subfolder names, sorted. Fails with NotFound
+/// for a missing folder, InvalidInput when fewer than two classes have images or the
+/// positive class is not among them.
+Result<DiagnosisModel> trainDiagnosisFromFolder(const std::filesystem::path& folder,
+                                                const DiagnosisParams& params = {},
+                                                const std::string& positive_class = "infected");
+
+/// Fits the classifier to `set`.
+Result<DiagnosisModel> trainDiagnosis(const TrainingSet& set, const DiagnosisParams& params,
+                                      const std::string& positive_class = "infected");
+
+}  // namespace phenoarm::core

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/leaf_image_segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace phenoarm::core {
+namespace {
+
+// ExG mapped to 8 bits over [-0.5, 1.0], the range leaves and backgrounds occupy.
+constexpr double kExgLow = -0.5, kExgHigh = 1.0;
+
+double exgFromByte(double b) {
+  return kExgLow + b / 255.0 * (kExgHigh - kExgLow);
+}
+
+cv::Mat excessGreen8(const cv::Mat& rgb, int min_brightness) {
+  cv::Mat out(rgb.rows, rgb.cols, CV_8UC1);
+  for (int y = 0; y < rgb.rows; ++y) {
+    const cv::Vec3b* in = rgb.ptr<cv::Vec3b>(y);
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < rgb.cols; ++x) {
+      const double R = in[x][0], G = in[x][1], B = in[x][2];
+      const double s = R + G + B;
+      double exg = kExgLow;
+      if (s >= min_brightness) exg = (2 * G - R - B) / s;
+      const double b =
+          (std::clamp(exg, kExgLow, kExgHigh) - kExgLow) / (kExgHigh - kExgLow) * 255.0;
+      o[x] = static_cast<std::uint8_t>(std::lround(b));
+    }
+  }
+  return out;
+}
+
+void morph(cv::Mat& mask, int op, int size) {
+  if (size <= 1) return;
+  const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));
+  cv::morphologyEx(mask, mask, op, k);
+}
+
+}  // namespace
+
+Result<LeafImageSegmentation> segmentLeafImage(const Image8& image,
+                                               const LeafSegmentationParams& params) {
+  if (image.channels != 3 || image.empty()) {
+    return makeError(ErrorCode::InvalidInput, "Leaf segmentation needs a non-empty RGB image.");
+  }
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.pixels.data()));
+  LeafImageSegmentation out;
+  cv::Mat mask;
+  if (params.method == LeafSegmentationMethod::ExcessGreenOtsu) {
+    const cv::Mat exg = excessGreen8(rgb, params.min_brightness);
+    cv::Mat ignored;
+    const double otsu = cv::threshold(exg, ignored, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    out.threshold = std::clamp(exgFromByte(otsu), params.min_exg, params.max_exg);
+    const double t8 = (out.threshold - kExgLow) / (kExgHigh - kExgLow) * 255.0;
+    cv::threshold(exg, mask, t8, 255, cv::THRESH_BINARY);
+  } else {
+    cv::Mat hsv;
+    cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+    cv::inRange(hsv, cv::Scalar(params.hsv_low[0], params.hsv_low[1], params.hsv_low[2]),
+                cv::Scalar(params.hsv_high[0], params.hsv_high[1], params.hsv_high[2]), mask);
+  }
+  morph(mask, cv::MORPH_OPEN, params.open_px);
+  morph(mask, cv::MORPH_CLOSE, params.close_px);
+
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int best = 0;
+  for (int i = 1; i < n; ++i) {
+    if (best == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA))
+      best = i;
+  }
+  const long min_area = static_cast<long>(params.min_area_fraction * image.width * image.height);
+  if (best == 0 || stats.at<int>(best, cv::CC_STAT_AREA) < min_area) {
+    return makeError(ErrorCode::NotFound,
+                     "No leaf in view (largest green region below " +
+                         std::to_string(static_cast<int>(params.min_area_fraction * 100)) +
+                         " % of the image): aim the camera at a leaf or check the lighting.");
+  }
+  cv::Mat leaf = (labels == best);
+  if (params.fill_holes) {
+    // Background reachable from the border stays background; everything else is leaf.
+    cv::Mat padded;
+    cv::copyMakeBorder(leaf, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+    cv::floodFill(padded, cv::Point(0, 0), 128);
+    leaf = padded(cv::Rect(1, 1, leaf.cols, leaf.rows)) != 128;
+  }
+
+  const cv::Moments m = cv::moments(leaf, true);
+  out.area_px = static_cast<long>(m.m00);
+  out.centroid_x = m.m10 / m.m00;
+  out.centroid_y = m.m01 / m.m00;
+  const double a = m.mu20 / m.m00, b = m.mu11 / m.m00, c = m.mu02 / m.m00;
+  out.axis_angle_rad = 0.5 * std::atan2(2 * b, a - c);
+  const double common = std::sqrt(4 * b * b + (a - c) * (a - c));
+  const double l1 = (a + c + common) / 2, l2 = std::max((a + c - common) / 2, 1e-9);
+  out.elongation = std::sqrt(l1 / l2);
+
+  out.mask = Image8::zeros(image.width, image.height, 1);
+  cv::Mat view(image.height, image.width, CV_8UC1, out.mask.pixels.data());
+  leaf.copyTo(view);
+  return out;
+}
+
+}  // namespace phenoarm::core

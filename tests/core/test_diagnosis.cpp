@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/diagnosis.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/image_io.h"
+#include "devices/dslr/sim_leaf_renderer.h"
+#include "tests/support/temp_dir.h"
+
+using phenoarm::core::combinePosteriors;
+using phenoarm::core::PosteriorCombination;
+
+TEST(Diagnosis, CombinePosteriorsByHand) {
+  const std::vector<std::vector<double>> p{{0.9, 0.1}, {0.5, 0.5}};
+  auto mean = combinePosteriors(p, PosteriorCombination::MeanProbability);
+  ASSERT_TRUE(mean.ok());
+  EXPECT_NEAR((*mean)[0], 0.7, 1e-12);
+  // Geometric: sqrt(0.45) : sqrt(0.05) = 3 : 1 -> 0.75.
+  auto geo = combinePosteriors(p, PosteriorCombination::MeanLogProbability);
+  ASSERT_TRUE(geo.ok());
+  EXPECT_NEAR((*geo)[0], 0.75, 1e-12);
+  EXPECT_NEAR((*geo)[0] + (*geo)[1], 1.0, 1e-12);
+  // An underflowed 0 is floored, not -inf: the result stays a distribution.
+  auto z = combinePosteriors({{1.0, 0.0}, {0.0, 1.0}}, PosteriorCombination::MeanLogProbability);
+  ASSERT_TRUE(z.ok());
+  EXPECT_NEAR((*z)[0], 0.5, 1e-12);
+  EXPECT_FALSE(combinePosteriors({}, PosteriorCombination::MeanProbability).ok());
+  EXPECT_FALSE(combinePosteriors({{1.0}, {0.5, 0.5}}, PosteriorCombination::MeanProbability).ok());
+}
+
+// End to end on a few simulated images: train from a labelled folder, then strongly infected
+// and healthy leaves not seen in training are called right. Strong symptoms (severity 0.9,
+// whole view) are the easy case; the bench reports the hard ones.
+TEST(Diagnosis, TrainsFromAFolderAndSeparatesStrongSymptoms) {
+  namespace dev = phenoarm::devices;
+  phenoarm::testing::TempDir dir("diagnosis_train");
+  const dev::SimDslrCamera camera;
+  for (int k = 0; k < 6; ++k) {
+    for (bool infected : {false, true}) {
+      dev::SimLeafAppearance a;
+      a.seed = 100 + k * 2 + infected;
+      a.infected = infected;
+      a.severity = 0.9;
+      auto st = phenoarm::core::writeImage(
+          dir.path() / (infected ? "infected" : "healthy") / ("leaf" + std::to_string(k) + ".png"),
+          dev::renderSimLeaf(camera, a));
+      ASSERT_TRUE(st.ok()) << st.error().message;
+    }
+  }
+  auto model = phenoarm::core::trainDiagnosisFromFolder(dir.path());
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  EXPECT_EQ(model->classifier.classes, (std::vector<std::string>{"healthy", "infected"}));
+  EXPECT_EQ(model->training_images, 12);
+  std::vector<phenoarm::core::LeafDiagnosis> plant;
+  for (int k = 0; k < 3; ++k) {
+    for (bool infected : {false, true}) {
+      dev::SimLeafAppearance a;
+      a.seed = 900 + k * 2 + infected;
+      a.infected = infected;
+      a.severity = 0.9;
+      auto d = phenoarm::core::diagnoseLeaf(*model, dev::renderSimLeaf(camera, a));
+      ASSERT_TRUE(d.ok()) << d.error().message;
+      EXPECT_EQ(d->positive, infected) << "seed " << a.seed << " p " << d->p_positive;
+      EXPECT_NEAR(d->posterior[0] + d->posterior[1], 1.0, 1e-9);
+      if (infected) plant.push_back(std::move(d.value()));
+    }
+  }
+  auto call = phenoarm::core::diagnosePlant(*model, plant);
+  ASSERT_TRUE(call.ok());
+  EXPECT_TRUE(call->positive);
+  EXPECT_EQ(call->leaves, 3u);
+}
+
+TEST(Diagnosis, TrainingFolderErrorsSayWhatToDo) {
+  auto r = phenoarm::core::trainDiagnosisFromFolder("/nonexistent/phenoarm/folder");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("one subfolder per class"), std::string::npos);
+  phenoarm::testing::TempDir dir("diagnosis_empty");
+  EXPECT_FALSE(phenoarm::core::trainDiagnosisFromFolder(dir.path()).ok());
+}

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/diagnosis_model_json.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/haralick_features.h"
+#include "tests/support/temp_dir.h"
+
+using phenoarm::core::DiagnosisModel;
+using phenoarm::core::diagnosisModelFromJson;
+using phenoarm::core::diagnosisModelToJson;
+
+namespace {
+
+// A model whose feature columns are the ones distance-1 texture settings produce.
+DiagnosisModel smallModel() {
+  DiagnosisModel m;
+  m.params.glcm.distances = {1};
+  m.params.per_angle_features = false;
+  auto& c = m.classifier;
+  c.classes = {"healthy", "infected"};
+  for (const auto& n : phenoarm::core::haralickFeatureNames()) c.feature_names.push_back(n + "_d1");
+  const std::size_t nf = c.feature_names.size();
+  c.prior = {0.25, 0.75};
+  c.class_count = {2, 6};
+  c.mean = {std::vector<double>(nf, 1.5), std::vector<double>(nf, -2.0)};
+  c.variance = {std::vector<double>(nf, 0.5), std::vector<double>(nf, 3.0)};
+  c.epsilon = 1e-9;
+  m.training_images = 8;
+  m.params.windows.side_px = 64;
+  return m;
+}
+
+}  // namespace
+
+TEST(DiagnosisModelJson, RoundTripsEverything) {
+  const DiagnosisModel m = smallModel();
+  const std::string text = diagnosisModelToJson(m);
+  const auto j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["schema_version"], DiagnosisModel::kSchemaVersion);
+  auto back = diagnosisModelFromJson(text, "model.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->classifier.classes, m.classifier.classes);
+  EXPECT_EQ(back->classifier.feature_names, m.classifier.feature_names);
+  EXPECT_EQ(back->classifier.mean, m.classifier.mean);
+  EXPECT_EQ(back->classifier.variance, m.classifier.variance);
+  EXPECT_EQ(back->classifier.prior, m.classifier.prior);
+  EXPECT_EQ(back->params.windows.side_px, 64);
+  EXPECT_EQ(back->params.glcm.angles_rad, m.params.glcm.angles_rad);
+  EXPECT_EQ(back->training_images, 8);
+  // Same numbers in, same posterior out.
+  const std::vector<double> x(m.classifier.feature_names.size(), 0.3);
+  EXPECT_EQ(back->classifier.posterior(x), m.classifier.posterior(x));
+}
+
+TEST(DiagnosisModelJson, PerAngleColumnsMustMatchTheAngles) {
+  DiagnosisModel m = smallModel();
+  m.params.per_angle_features = true;
+  // Distance-1 names without angles no longer match: 4 angles x 13 features are expected.
+  EXPECT_FALSE(diagnosisModelFromJson(diagnosisModelToJson(m), "m").ok());
+  m.classifier.feature_names = phenoarm::core::textureDescriptorNames({1}, 4, true);
+  const std::size_t nf = m.classifier.feature_names.size();
+  m.classifier.mean = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 2.0)};
+  m.classifier.variance = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 1.0)};
+  auto back = diagnosisModelFromJson(diagnosisModelToJson(m), "m");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_TRUE(back->params.per_angle_features);
+}
+
+TEST(DiagnosisModelJson, NewerSchemaIsUnsupported) {
+  auto j = nlohmann::json::parse(diagnosisModelToJson(smallModel()));
+  j["schema_version"] = DiagnosisModel::kSchemaVersion + 1;
+  auto r = diagnosisModelFromJson(j.dump(), "model.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, phenoarm::core::ErrorCode::Unsupported);
+  EXPECT_NE(r.error().message.find("newer phenoarm"), std::string::npos);
+}
+
+TEST(DiagnosisModelJson, InconsistentFilesAreRejected) {
+  const auto good = nlohmann::json::parse(diagnosisModelToJson(smallModel()));
+  auto j = good;
+  j["variance"][1][0] = 0.0;
+  EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
+  j = good;
+  j["mean"][0].erase(0);
+  EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
+  j = good;
+  j["texture"]["distances"] = {1, 2};  // would produce twice the feature columns
+  EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
+  j = good;
+  j.erase("classes");
+  EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
+  EXPECT_FALSE(diagnosisModelFromJson("{not json", "m").ok());
+}
+
+TEST(DiagnosisModelJson, SavesAndLoads) {
+  phenoarm::testing::TempDir dir("model_json");
+  ASSERT_TRUE(phenoarm::core::saveDiagnosisModel(dir.path() / "m.json", smallModel()).ok());
+  auto back = phenoarm::core::loadDiagnosisModel(dir.path() / "m.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_FALSE(phenoarm::core::loadDiagnosisModel(dir.path() / "missing.json").ok());
+}
