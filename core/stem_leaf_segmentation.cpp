@@ -404,7 +404,12 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     // below it, a steeply rising collared leaf. No collared leaf grows above the top collar:
     // anything attached higher is the whorl.
     const bool above = c.base.z() > top_collar + kAboveCollarM && c.nearest <= trunk.radius + p.max_attach_gap_m;
-    if ((c.steep && c.base.z() >= top_collar - kCollarToleranceM) || above) {
+    // ... unless it already bends away from the stem as a blade of its own: unfolded (a
+    // young blade still rises to its tip; smaller pieces are fragments, not leaves).
+    const double unfolded_reach = std::max(p.min_unfolded_reach_m, p.min_unfolded_reach_radii * axis->radius_m);
+    const bool unfolded = c.points.size() >= p.fragment_max_points && c.chord_elevation > 0 &&
+                          c.chord_elevation <= p.unfolded_max_elevation_rad && c.reach - trunk.radius >= unfolded_reach;
+    if (((c.steep && c.base.z() >= top_collar - kCollarToleranceM) || above) && !unfolded) {
       whorl.points.insert(whorl.points.end(), c.points.begin(), c.points.end());
       continue;
     }

@@ -25,7 +25,8 @@ enum class SegmentationMethod {
   /// The stem and whorl traced as one column (stem_trunk.h) from a RANSAC axis; leaves are
   /// the Euclidean clusters around it, each rooted at the stem by its skeleton extended to
   /// the stem surface. The top collar is the highest base of a leaf that leaves the stem
-  /// sideways; the column above it, and steep clusters leaning out of it, are the whorl.
+  /// sideways; the column above it, and steep or short clusters leaning out of it, are the
+  /// whorl; longer flat clusters above it are unfolded leaves of their own.
   Robust,
 };
 
@@ -72,6 +73,17 @@ struct SegmentationParams {
   /// ... and only leaves reaching this far beyond the trunk: the top collared leaf is among
   /// the longest, while fragments of the opening whorl leaf hug the trunk.
   double min_collar_reach_m = 0.04;
+  /// A cluster attached above the top collar whose base-to-tip chord still rises (a young
+  /// blade has not drooped) but no steeper than a collared leaf's (55 deg or less, see
+  /// rootCandidate), that holds at least fragment_max_points points and reaches this far
+  /// beyond the trunk, or this many stem radii when that is farther, is a leaf that has
+  /// already unfolded out of the whorl: it counts as a leaf of its own, as a grower counts it
+  /// (the seg4maize real plants label each unfolding leaf). Other clusters there (the
+  /// whorl's own tip bending over, fragments) are the whorl leaning out of the trunk.
+  /// min_unfolded_reach_m = 1 turns the rule off.
+  double min_unfolded_reach_m = 0.02;
+  double min_unfolded_reach_radii = 4;
+  double unfolded_max_elevation_rad = 0.96;
 };
 
 /// One segmented leaf.

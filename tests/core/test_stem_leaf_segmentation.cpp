@@ -100,6 +100,28 @@ TEST(StemLeafSegmentation, ThesisStemSwallowsAnUprightWhorl) {
   EXPECT_NEAR(*robust.stem_top_z, kTopCollar, 0.006);
 }
 
+TEST(StemLeafSegmentation, RobustCountsALeafUnfoldedAboveTheTopCollar) {
+  // The seedling above, plus a short leaf that has unfolded out of the whorl 40 mm above the
+  // top collar on the side away from the whorl's lean: 35 mm long, rising at 0.5 rad and
+  // bending to 0.2, so it reaches about 32 mm beyond the stem (more than the 20 mm that make
+  // an unfolded leaf, less than the 40 mm that would make it set the top collar).
+  auto pts = analyticSeedling(1.5);
+  const double z_unfolded = kTopCollar + 0.04;
+  fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, -kStemRadius, z_unfolded), -0.5 * kPiTest, 0.5, 0.2, 0.035,
+                                 0.012, 0.003, 0.001));
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, analyticParams());
+  ASSERT_EQ(seg.leaves.size(), 4u) << "two collared leaves, the unfolded leaf and the whorl";
+  EXPECT_TRUE(seg.leaves[3].whorl);
+  EXPECT_FALSE(seg.leaves[2].whorl);
+  EXPECT_GT(seg.leaves[2].base_base.z(), kTopCollar + 0.02) << "the unfolded leaf, above the top collar";
+  ASSERT_TRUE(seg.stem_top_z.has_value());
+  EXPECT_NEAR(*seg.stem_top_z, kTopCollar, 0.006) << "the short unfolded leaf does not move the top collar";
+  // With the unfolded-leaf rule off (reach threshold out of range) it is lumped into the whorl.
+  SegmentationParams lumped = analyticParams();
+  lumped.min_unfolded_reach_m = 1.0;
+  EXPECT_EQ(segmentStemLeaves(pts, kSoil, lumped).leaves.size(), 3u);
+}
+
 TEST(StemLeafSegmentation, EmptyAndSoilOnlyCloudsGiveWarningsNotCrashes) {
   for (const auto& pts : {std::vector<Eigen::Vector3f>{}, std::vector<Eigen::Vector3f>(50, Eigen::Vector3f(0.8f, 0, 0.1f))}) {
     for (auto method : {SegmentationMethod::Thesis, SegmentationMethod::Robust}) {
