@@ -15,4 +15,8 @@ int runExportCommand(int argc, char** argv);
 /// `phenoarm-cli evaluate SESSION_DIR...`: accuracy against truth/.
 int runEvaluateCommand(int argc, char** argv);
 
+/// `phenoarm-cli acquire --arm HOST:PORT [--plant-id ID] [--out DIR] [--views N] ...`:
+/// drives the arm through the planned views and writes one session.
+int runAcquireCommand(int argc, char** argv);
+
 }  // namespace phenoarm::app

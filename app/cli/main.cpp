@@ -11,6 +11,7 @@ constexpr const char* kUsage =
     "usage: phenoarm-cli COMMAND [OPTIONS]\n"
     "commands:\n"
     "  simulate   write simulated scan sessions with ground truth\n"
+    "  acquire    drive the arm through the views and record a session (melfa-sim or a controller)\n"
     "  process    run the 3D pipeline on sessions and write their results\n"
     "  export     write the tidy trait table (CSV) of processed sessions\n"
     "  evaluate   compare results with the truth of simulated sessions\n"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (command == "simulate") return phenoarm::app::runSimulateCommand(argc, argv);
+  if (command == "acquire") return phenoarm::app::runAcquireCommand(argc, argv);
   if (command == "process") return phenoarm::app::runProcessCommand(argc, argv);
   if (command == "export") return phenoarm::app::runExportCommand(argc, argv);
   if (command == "evaluate") return phenoarm::app::runEvaluateCommand(argc, argv);

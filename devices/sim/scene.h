@@ -13,9 +13,10 @@ namespace phenoarm::devices::sim {
 /// +y completing a right-handed frame; the table top is the plane z = table_height_m,
 /// the pot stands on it, the wall is the plane x = wall_x_m beyond the plant.
 struct SceneParams {
-  /// Table top z in the base frame: the arm stands on a pedestal above the plant's table, so
-  /// that it reaches the camera poses that look down at the plant (session_simulator.h).
-  double table_height_m = -0.20;
+  /// Table top z in the base frame: the arm stands on a pedestal 0.4 m above the plant's
+  /// table, so that it reaches all three default views that look down at the plant
+  /// (session_simulator.h; at -0.2 m the side views' wrist centre is 90 mm out of reach).
+  double table_height_m = -0.40;
   Eigen::Vector2d pot_center_xy{0.80, 0.0};
   double pot_height_m = 0.15;
   double pot_top_radius_m = 0.075;     ///< outer radius at the rim

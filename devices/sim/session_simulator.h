@@ -19,7 +19,7 @@ namespace phenoarm::devices::sim {
 core::Pose defaultFlangeTof();
 
 /// Where the simulated views look from: an arc around the plant at a distance and elevation.
-/// The defaults are reachable by an RV-3SD standing 0.2 m above the plant's table (see
+/// The defaults are reachable by an RV-3SD standing 0.4 m above the plant's table (see
 /// SceneParams) and chosen by bench-error-breakdown: seen from the thesis's 15 degrees,
 /// near-horizontal blades appear a quarter of their width wide, so a sixth of each leaf's
 /// tapering tip and many lower leaves were lost; from 40 degrees they show most of their top.

@@ -58,8 +58,8 @@ TEST(StationScene, SoilSurfaceHeightIsRimMinusSoilDepth) {
   p.soil_below_rim_m = 0.02;
   // Rim at 0.70 + 0.20 = 0.90, soil 0.02 below it.
   EXPECT_DOUBLE_EQ(soilSurfaceHeight(p), 0.88);
-  // Defaults: -0.20 + 0.15 - 0.01 = -0.06 (the table below the arm's base).
-  EXPECT_DOUBLE_EQ(soilSurfaceHeight(SceneParams{}), -0.06);
+  // Defaults: -0.40 + 0.15 - 0.01 = -0.26 (the table below the arm's base).
+  EXPECT_DOUBLE_EQ(soilSurfaceHeight(SceneParams{}), -0.26);
 }
 
 TEST(StationScene, EverythingIsBackground) {

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# End-to-end check of `phenoarm-cli acquire` against melfa-sim on loopback: a session that
+# processes, an alarm mid-sequence that leaves only marked partial data, and bad input.
+# Usage: test_cli_acquire.sh PHENOARM_CLI MELFA_SIM
+set -euo pipefail
+cli="$1"
+melfa_sim="$2"
+tmp=$(mktemp -d)
+sim_pid=""
+cleanup() {
+  if [ -n "$sim_pid" ]; then kill "$sim_pid" 2>/dev/null || true; wait "$sim_pid" 2>/dev/null || true; fi
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# Starts melfa-sim on a free port with the given extra options; sets $port.
+start_sim() {
+  if [ -n "$sim_pid" ]; then kill "$sim_pid"; wait "$sim_pid" 2>/dev/null || true; fi
+  rm -f "$tmp/sim.log"  # else the previous simulator's port could be read
+  "$melfa_sim" --port 0 --time-scale 20 "$@" > "$tmp/sim.log" 2>&1 &
+  sim_pid=$!
+  for _ in $(seq 50); do
+    # The log may not exist yet: the background process opens it.
+    port=$(sed -n 's/.*listening on [0-9.]*:\([0-9]*\).*/\1/p' "$tmp/sim.log" 2>/dev/null || true)
+    [ -n "$port" ] && return 0
+    sleep 0.1
+  done
+  fail "melfa-sim did not start: $(cat "$tmp/sim.log")"
+}
+
+start_sim
+"$cli" acquire --arm "127.0.0.1:$port" --plant-id A1 --out "$tmp/s" --settle-ms 0 \
+  --created 2026-12-14T10:00:00Z > "$tmp/acq.txt" || fail "acquire failed"
+session=$(cat "$tmp/acq.txt")
+[ "$session" = "$tmp/s/2026-12-14T10-00-00Z_A1" ] || fail "acquire printed '$session'"
+[ -s "$session/session.json" ] || fail "no session.json"
+[ "$(ls "$session/views" | wc -l)" -eq 3 ] || fail "expected 3 views"
+"$cli" process "$session" > /dev/null || fail "the acquired session does not process"
+[ -s "$session/results/traits.json" ] || fail "no traits.json"
+
+# Alarm on the second move: exit 1, a .partial folder with incomplete.json and no session.json.
+start_sim --alarm-on-move 2
+set +e
+"$cli" acquire --arm "127.0.0.1:$port" --plant-id B2 --out "$tmp/f" --settle-ms 0 \
+  --created 2026-12-14T10:00:00Z > /dev/null 2> "$tmp/err.txt"; code=$?
+set -e
+[ "$code" -eq 1 ] || fail "an alarm should exit 1, got $code"
+grep -q "View 2 of 3" "$tmp/err.txt" || fail "the failed view is not named: $(cat "$tmp/err.txt")"
+partial="$tmp/f/2026-12-14T10-00-00Z_B2.partial"
+[ -s "$partial/incomplete.json" ] || fail "no incomplete.json in $partial"
+[ ! -e "$partial/session.json" ] || fail "a failed acquisition left a session.json"
+[ ! -e "$tmp/f/2026-12-14T10-00-00Z_B2" ] || fail "a failed acquisition left a complete-looking folder"
+
+# Bad input: exit 2 with a message.
+set +e
+"$cli" acquire --arm "127.0.0.1:$port" --views 0 2> "$tmp/err2.txt"; code=$?
+set -e
+[ "$code" -eq 2 ] || fail "--views 0 should exit 2, got $code"
+grep -q -- "--views" "$tmp/err2.txt" || fail "the bad option is not named"
+echo "cli acquire: 1 passed, 0 failed"
