@@ -19,6 +19,7 @@ endfunction()
 # The core's filtering tests measure against simulated sessions, hence the simulator.
 phenoarm_test_suite(test_core core phenoarm_devices phenoarm_core)
 phenoarm_test_suite(test_devices devices phenoarm_devices phenoarm_core)
+phenoarm_test_suite(test_calibration calibration phenoarm_calibration phenoarm_devices phenoarm_core)
 if(PHENOARM_BUILD_GUI)
   phenoarm_test_suite(test_ui ui phenoarm_ui)
   if(TARGET test_ui)
@@ -32,3 +33,8 @@ endif()
 # The command line, end to end (simulate, process, export, evaluate, bad input).
 add_test(NAME CliEndToEnd COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_end_to_end.sh $<TARGET_FILE:phenoarm-cli>)
 set_tests_properties(CliEndToEnd PROPERTIES TIMEOUT 300)
+
+# Acquisition against melfa-sim on loopback (acquire, process, alarm mid-sequence, bad input).
+add_test(NAME CliAcquire COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_acquire.sh
+         $<TARGET_FILE:phenoarm-cli> $<TARGET_FILE:melfa-sim>)
+set_tests_properties(CliAcquire PROPERTIES TIMEOUT 120)
