@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# The main job: install what is missing, build, simulate three plants and open the GUI on
-# them. With no display it simulates and prints where the sessions went.
+# The main job, all simulated: install what is missing, build, start the simulated RV-3SD
+# controller (melfa-sim), scan three simulated plants through it (the arm moves to each
+# planned view over the controller's TCP protocol, the virtual SR4000 renders from the pose
+# the arm reached), process them and open the GUI on them. Without a display it prints where
+# the sessions went.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -8,13 +11,31 @@ bash scripts/build.sh
 
 out="${PHENOARM_DEMO_DIR:-${XDG_DATA_HOME:-$HOME/.local/share}/phenoarm/demo-sessions}"
 mkdir -p "$out"
+log=$(mktemp)
+build/bin/melfa-sim --port 0 --time-scale 5 > "$log" 2>&1 &
+sim_pid=$!
+trap 'kill "$sim_pid" 2>/dev/null || true; rm -f "$log"' EXIT
+port=""
+for _ in $(seq 50); do
+  port=$(sed -n 's/.*listening on [0-9.]*:\([0-9]*\).*/\1/p' "$log" 2>/dev/null || true)
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { echo "melfa-sim did not start: $(cat "$log")" >&2; exit 1; }
+echo "Simulated controller on 127.0.0.1:$port"
+
 seed=$(( $(date +%s) % 100000 ))
-mapfile -t sessions < <(build/bin/phenoarm-cli simulate --count 3 --seed "$seed" --out "$out")
-echo "Simulated sessions:"
+sessions=()
+for i in 0 1 2; do
+  session=$(build/bin/phenoarm-cli acquire --arm "127.0.0.1:$port" --seed $((seed + i)) --out "$out")
+  sessions+=("$session")
+done
+build/bin/phenoarm-cli process "${sessions[@]}"
+echo "Scanned sessions:"
 printf '  %s\n' "${sessions[@]}"
 
 if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
-  exec build/bin/phenoarm "${sessions[@]}"
+  build/bin/phenoarm "${sessions[@]}"
 else
   echo "No display found (DISPLAY is unset): open them later with build/bin/phenoarm SESSION_DIR"
 fi
