@@ -1,7 +1,7 @@
 # Composition roots.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(phenoarm-cli ${cli_sources})
-target_link_libraries(phenoarm-cli PRIVATE phenoarm_devices phenoarm_core phenoarm_warnings)
+target_link_libraries(phenoarm-cli PRIVATE phenoarm_calibration phenoarm_devices phenoarm_core phenoarm_warnings)
 
 if(PHENOARM_BUILD_GUI)
   add_executable(phenoarm ${CMAKE_CURRENT_SOURCE_DIR}/gui/main.cpp)

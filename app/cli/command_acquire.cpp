@@ -9,6 +9,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "calibration/calibration_store.h"
 #include "devices/acquisition/acquisition_sequencer.h"
 #include "devices/acquisition/simulated_station.h"
 #include "devices/arm/arm_address.h"
@@ -26,7 +27,7 @@ constexpr const char* kUsage =
     "usage: phenoarm-cli acquire --arm HOST[:PORT] [--tof sim|replay] [--replay SESSION]\n"
     "                            [--plant-id ID] [--out DIR] [--views N] [--distance M]\n"
     "                            [--elevation DEG] [--seed S] [--stage V2..V5] [--override PCT]\n"
-    "                            [--settle-ms MS] [--created ISO] [--plan-only]\n"
+    "                            [--settle-ms MS] [--created ISO] [--calibration FILE] [--plan-only]\n"
     "  Moves the arm through N views on an arc around the simulated station's plant, captures a\n"
     "  ToF frame at each pose the arm reached and writes one session under DIR; prints its "
     "folder.\n"
@@ -43,6 +44,8 @@ constexpr const char* kUsage =
     "  --override PCT   arm speed override, 1..30 (default 10)\n"
     "  --settle-ms MS   wait at each view before capturing (default 200)\n"
     "  --created ISO    creation time YYYY-MM-DDThh:mm:ssZ (default now; fixes the session id)\n"
+    "  --calibration F  the calibration file in force (phenoarm.calibration/1); the session\n"
+    "                   records it (default: the thesis's dimension-method mounting)\n"
     "  --plan-only      print the plan and whether each view is reachable; move nothing\n"
     "  Ctrl-C stops the arm and keeps what was recorded, marked incomplete.\n"
     "Exit: 0 session written, 1 acquisition failed (the message says what was kept),\n"
@@ -102,7 +105,7 @@ int runAcquireCommand(int argc, char** argv) {
   int exit_code = 0;
   auto args = parseCommandArgs(argc, argv, "acquire", kUsage,
                                {"arm", "tof", "replay", "plant-id", "out", "views", "distance",
-                                "elevation", "seed", "stage", "override", "settle-ms", "created"},
+                                "elevation", "seed", "stage", "override", "settle-ms", "created", "calibration"},
                                {"plan-only"}, exit_code);
   if (!args) return exit_code;
   auto bad = [](const std::string& what) {
@@ -138,6 +141,18 @@ int runAcquireCommand(int argc, char** argv) {
   }
 
   devices::StationConfig station = devices::simulatedStationConfig(scene);
+  // The simulated camera sits where the simulator mounted it, whatever the file says: a wrong
+  // calibration file then shows up as badly merged views, as on the real station.
+  const core::Pose simulated_flange_tof = station.calibration.T_flange_tof;
+  if (auto file = args->value("calibration")) {
+    auto calibration = calib::readCalibrationFile(*file);
+    if (!calibration) {
+      std::cerr << "phenoarm-cli acquire: " << calibration.error().message << "\n";
+      return 2;
+    }
+    station.calibration = calib::toSessionCalibration(*calibration, *file);
+    station.safety.T_flange_camera = station.calibration.T_flange_tof;
+  }
   sim::ViewArc arc;
   arc.distance_m = *distance;
   arc.elevation_deg = *elevation;
@@ -197,7 +212,7 @@ int runAcquireCommand(int argc, char** argv) {
     request.truth = world.plant.truth;
     request.plant.batch = "sim";
     devices::SimTofOptions tof_options;
-    tof_options.T_flange_tof = station.calibration.T_flange_tof;
+    tof_options.T_flange_tof = simulated_flange_tof;
     tof_options.seed = static_cast<std::uint64_t>(*seed);
     // The frame shows the plant from where the controller says the flange is.
     camera = std::make_unique<devices::SimTofCamera>(

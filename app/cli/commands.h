@@ -19,4 +19,6 @@ int runEvaluateCommand(int argc, char** argv);
 /// drives the arm through the planned views and writes one session.
 int runAcquireCommand(int argc, char** argv);
 
+int runCalibrationInitCommand(int argc, char** argv);
+
 }  // namespace phenoarm::app

@@ -58,4 +58,19 @@ set +e
 set -e
 [ "$code" -eq 2 ] || fail "--views 0 should exit 2, got $code"
 grep -q -- "--views" "$tmp/err2.txt" || fail "the bad option is not named"
+
+# The calibration in force is recorded in the session; a broken file is refused before moving.
+"$cli" calibration-init --out "$tmp/cal.json" > /dev/null || fail "calibration-init failed"
+start_sim
+"$cli" acquire --arm "127.0.0.1:$port" --plant-id C3 --out "$tmp/c" --settle-ms 0 \
+  --created 2026-12-14T10:00:00Z --calibration "$tmp/cal.json" > /dev/null || fail "acquire --calibration failed"
+grep -q "cal.json" "$tmp/c/2026-12-14T10-00-00Z_C3/session.json" || fail "the session does not name its calibration file"
+echo '{"schema": "phenoarm.calibration/1", "tof": {' > "$tmp/bad.json"
+set +e
+"$cli" acquire --arm "127.0.0.1:$port" --plant-id D4 --out "$tmp/d" --calibration "$tmp/bad.json" \
+  > /dev/null 2> "$tmp/err3.txt"; code=$?
+set -e
+[ "$code" -eq 2 ] || fail "a malformed calibration file should exit 2, got $code"
+grep -q "bad.json" "$tmp/err3.txt" || fail "the bad calibration file is not named: $(cat "$tmp/err3.txt")"
+[ ! -e "$tmp/d" ] || [ -z "$(ls -A "$tmp/d")" ] || fail "a refused calibration left data behind"
 echo "cli acquire: 1 passed, 0 failed"
