@@ -46,6 +46,7 @@ constexpr const char* kUsage =
     "  --created ISO    creation time YYYY-MM-DDThh:mm:ssZ (default now; fixes the session id)\n"
     "  --calibration F  the calibration file in force (phenoarm.calibration/1); the session\n"
     "                   records it (default: the thesis's dimension-method mounting)\n"
+    "  (phenoarm-cli run takes the same options, then processes the session.)\n"
     "  --plan-only      print the plan and whether each view is reachable; move nothing\n"
     "  Ctrl-C stops the arm and keeps what was recorded, marked incomplete.\n"
     "Exit: 0 session written, 1 acquisition failed (the message says what was kept),\n"
@@ -101,9 +102,9 @@ void printPlan(const devices::ViewPlan& plan) {
 
 }  // namespace
 
-int runAcquireCommand(int argc, char** argv) {
+int acquireFromCommandLine(int argc, char** argv, const char* command, std::filesystem::path& session) {
   int exit_code = 0;
-  auto args = parseCommandArgs(argc, argv, "acquire", kUsage,
+  auto args = parseCommandArgs(argc, argv, command, kUsage,
                                {"arm", "tof", "replay", "plant-id", "out", "views", "distance",
                                 "elevation", "seed", "stage", "override", "settle-ms", "created", "calibration"},
                                {"plan-only"}, exit_code);
@@ -237,8 +238,15 @@ int runAcquireCommand(int argc, char** argv) {
                ? 2
                : 1;
   }
-  std::cout << result.folder.string() << "\n";
+  session = result.folder;
   return 0;
+}
+
+int runAcquireCommand(int argc, char** argv) {
+  std::filesystem::path session;
+  const int code = acquireFromCommandLine(argc, argv, "acquire", session);
+  if (code == 0) std::cout << session.string() << "\n";
+  return code;
 }
 
 }  // namespace phenoarm::app

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <filesystem>
+
 namespace phenoarm::app {
 
 /// `phenoarm-cli simulate --count N --seed S --out DIR [--stage V2..V5]`; returns the exit code.
@@ -18,6 +20,12 @@ int runEvaluateCommand(int argc, char** argv);
 /// `phenoarm-cli acquire --arm HOST:PORT [--plant-id ID] [--out DIR] [--views N] ...`:
 /// drives the arm through the planned views and writes one session.
 int runAcquireCommand(int argc, char** argv);
+
+/// The acquire command's work: parses its options (`command` names it in messages), drives
+/// the arm and records a session, whose folder is stored in `session` on success (exit 0).
+int acquireFromCommandLine(int argc, char** argv, const char* command, std::filesystem::path& session);
+
+int runRunCommand(int argc, char** argv);
 
 int runCalibrationInitCommand(int argc, char** argv);
 

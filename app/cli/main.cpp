@@ -12,6 +12,7 @@ constexpr const char* kUsage =
     "commands:\n"
     "  simulate   write simulated scan sessions with ground truth\n"
     "  acquire    drive the arm through the views and record a session (melfa-sim or a controller)\n"
+    "  run        acquire a session as `acquire` does, then process it\n"
     "  calibration-init  write a calibration file with the thesis's dimension-method mountings\n"
     "  process    run the 3D pipeline on sessions and write their results\n"
     "  export     write the tidy trait table (CSV) of processed sessions\n"
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   }
   if (command == "simulate") return phenoarm::app::runSimulateCommand(argc, argv);
   if (command == "acquire") return phenoarm::app::runAcquireCommand(argc, argv);
+  if (command == "run") return phenoarm::app::runRunCommand(argc, argv);
   if (command == "calibration-init") return phenoarm::app::runCalibrationInitCommand(argc, argv);
   if (command == "process") return phenoarm::app::runProcessCommand(argc, argv);
   if (command == "export") return phenoarm::app::runExportCommand(argc, argv);

@@ -73,4 +73,9 @@ set -e
 [ "$code" -eq 2 ] || fail "a malformed calibration file should exit 2, got $code"
 grep -q "bad.json" "$tmp/err3.txt" || fail "the bad calibration file is not named: $(cat "$tmp/err3.txt")"
 [ ! -e "$tmp/d" ] || [ -z "$(ls -A "$tmp/d")" ] || fail "a refused calibration left data behind"
+# run: acquire then process in one command.
+"$cli" run --arm "127.0.0.1:$port" --plant-id E5 --out "$tmp/r" --settle-ms 0 \
+  --created 2026-12-14T10:00:00Z > "$tmp/run.txt" 2> /dev/null || fail "run failed"
+[ "$(cat "$tmp/run.txt")" = "$tmp/r/2026-12-14T10-00-00Z_E5" ] || fail "run printed '$(cat "$tmp/run.txt")'"
+[ -s "$tmp/r/2026-12-14T10-00-00Z_E5/results/traits.json" ] || fail "run did not process the session"
 echo "cli acquire: 1 passed, 0 failed"
