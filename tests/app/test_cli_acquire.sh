@@ -78,4 +78,12 @@ grep -q "bad.json" "$tmp/err3.txt" || fail "the bad calibration file is not name
   --created 2026-12-14T10:00:00Z > "$tmp/run.txt" 2> /dev/null || fail "run failed"
 [ "$(cat "$tmp/run.txt")" = "$tmp/r/2026-12-14T10-00-00Z_E5" ] || fail "run printed '$(cat "$tmp/run.txt")'"
 [ -s "$tmp/r/2026-12-14T10-00-00Z_E5/results/traits.json" ] || fail "run did not process the session"
+# Integration: the traits of a plant scanned through the arm are within the pipeline's
+# benchmark bounds (64 plants: leaf recall 96 %, leaf length 75th percentile 9 %); these
+# bounds (75 %, median 15 %) fail when views are merged with wrong poses.
+"$cli" evaluate "$tmp/r/2026-12-14T10-00-00Z_E5" > "$tmp/eval.txt" || fail "evaluate failed"
+recall=$(sed -n 's/.*leaf recall \([0-9.]*\) %.*/\1/p' "$tmp/eval.txt")
+length=$(awk '$1 == "leaf" && $2 == "length" {print $4}' "$tmp/eval.txt")
+awk -v r="$recall" -v l="$length" 'BEGIN { exit !(r >= 75 && l != "" && l <= 15) }' ||
+  fail "scanned plant outside the bounds: recall $recall %, leaf length median $length %: $(cat "$tmp/eval.txt")"
 echo "cli acquire: 1 passed, 0 failed"
