@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "devices/acquisition/flange_target_check.h"
 #include "devices/acquisition/station_config.h"
 #include "devices/arm/rv3sd_kinematics.h"
 #include "devices/sim/session_simulator.h"
@@ -13,17 +14,6 @@
 /// Plans the viewpoints of an acquisition and checks that the arm can take them.
 namespace phenoarm::devices {
 
-/// Why a view cannot be taken.
-enum class ViewProblem {
-  None,
-  OutOfReach,  ///< no IK branch reaches the wrist centre
-  JointLimit,  ///< branches reach it, but each needs a joint beyond its limit
-  SafetyBox,   ///< the flange or the camera leaves its safe working volume
-  KeepOut,     ///< the flange or the camera enters the plant's keep-out cylinder
-};
-
-/// "out of reach", "joint limit", "safety box", "keep-out".
-const char* viewProblemName(ViewProblem p);
 
 /// One planned viewpoint.
 struct PlannedView {

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "devices/acquisition/leaf_target_frame.h"
+
+#include <Eigen/Geometry>
+#include <string>
+
+namespace phenoarm::devices {
+
+namespace {
+
+/// Below this (relative to the chord length squared) the triangle has no usable normal.
+constexpr double kDegenerateRatio = 1e-9;
+/// Below this the normal and the triangle normal are too close to parallel to span a frame.
+constexpr double kMinSine = 1e-6;
+
+core::Error frameError(const core::LeafTraits& leaf, const std::string& what) {
+  return core::makeError(core::ErrorCode::InvalidInput,
+                         "Leaf " + std::to_string(leaf.index) + ": no centre frame, " + what);
+}
+
+}  // namespace
+
+Eigen::Vector3d polylineMidpoint(const std::vector<Eigen::Vector3d>& p) {
+  if (p.empty()) return Eigen::Vector3d::Zero();
+  double total = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) total += (p[i] - p[i - 1]).norm();
+  double remaining = total / 2;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const double seg = (p[i] - p[i - 1]).norm();
+    if (seg > 0 && remaining <= seg) return p[i - 1] + (remaining / seg) * (p[i] - p[i - 1]);
+    remaining -= seg;
+  }
+  return p.back();
+}
+
+core::Result<LeafTargetFrame> leafTargetFrame(const core::LeafTraits& leaf,
+                                              const LeafFrameOptions& options) {
+  const std::vector<Eigen::Vector3d>& s = leaf.skeleton_base;
+  if (s.size() < 3)
+    return frameError(leaf, "its skeleton has " + std::to_string(s.size()) +
+                                " points (needs at least 3); re-run the leaf segmentation.");
+  const Eigen::Vector3d first = s.front(), last = s.back();
+  const Eigen::Vector3d chord = last - first;
+  if (!chord.allFinite() || chord.squaredNorm() <= 0)
+    return frameError(leaf, "its skeleton starts and ends at the same point.");
+  if (!leaf.center_normal_base)
+    return frameError(leaf, "the surface normal at the centre is missing; estimate normals "
+                            "on the leaf points first.");
+  Eigen::Vector3d n = *leaf.center_normal_base;
+  if (!n.allFinite() || n.norm() < 1e-12)
+    return frameError(leaf, "the surface normal at the centre is zero or not finite.");
+  n.normalize();
+
+  const Eigen::Vector3d mid = polylineMidpoint(s);
+  // Towards the cameras: the upper side, or the given viewpoint.
+  const Eigen::Vector3d toward =
+      options.viewpoint_base ? Eigen::Vector3d(*options.viewpoint_base - mid) : Eigen::Vector3d::UnitZ();
+  if (n.dot(toward) < 0) n = -n;
+
+  LeafTargetFrame f;
+  Eigen::Vector3d t = (mid - first).cross(chord);
+  if (t.norm() <= kDegenerateRatio * chord.squaredNorm()) {
+    t = n.cross(chord);  // a straight midrib: the across-leaf direction
+    f.triangle_degenerate = true;
+  }
+  if (t.norm() < 1e-12) return frameError(leaf, "the surface normal is parallel to the midrib.");
+  t.normalize();
+  f.triangle_normal = t;
+
+  Eigen::Vector3d x = t - t.dot(n) * n;
+  if (x.norm() < kMinSine)
+    return frameError(leaf, "the surface normal is parallel to the skeleton triangle's normal.");
+  x.normalize();
+  f.T_base_leaf.linear().col(0) = x;
+  f.T_base_leaf.linear().col(1) = n.cross(x);
+  f.T_base_leaf.linear().col(2) = n;
+  f.T_base_leaf.translation() = mid;
+  return f;
+}
+
+}  // namespace phenoarm::devices
