@@ -47,6 +47,8 @@ Options parseOptions(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--look-at")) o.look_at_m = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--tip-allowance")) o.pipeline.traits.skeleton.tip_allowance_m = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--whorl-tip-allowance")) o.pipeline.traits.whorl_tip_allowance_m = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--max-attach-gap")) o.pipeline.segmentation.max_attach_gap_m = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--min-collar-reach")) o.pipeline.segmentation.min_collar_reach_m = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--max-tip-extension"))
       o.pipeline.traits.skeleton.max_tip_extension_m = std::atof(argv[i + 1]);
   }
