@@ -14,6 +14,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "bench/simulated_plant.h"
 #include "core/leaf_skeleton.h"
 #include "core/pcd_io.h"
 #include "core/pipeline.h"
@@ -93,31 +94,32 @@ int main(int argc, char** argv) {
     sim.views.elevation_deg = opt.elevation_deg;
     sim.views.distance_m = opt.distance_m;
     sim.views.look_at_height_m = opt.look_at_m;
-    sim.plant.stage = static_cast<devices::sim::GrowthStage>(2 + seed % 4);
-    auto path = devices::sim::simulateSession(sim, seed, dir, "2026-12-14T10:00:00Z", quiet);
-    if (!path) return 1;
-    auto session = core::loadSession(*path);
-    auto truth = core::readTruth(*path);
-    if (!session || !truth) return 1;
+    auto plant = bench::simulatePlant(sim, seed, dir);
+    if (!plant) {
+      std::fprintf(stderr, "simulation failed: %s\n", plant.error().message.c_str());
+      return 1;
+    }
+    const core::LoadedSession& session = plant->session;
+    const core::PlantTruth& truth = plant->truth;
     std::vector<core::LabelImage> labels;
-    for (std::size_t v = 0; v < session->views.size(); ++v) {
+    for (std::size_t v = 0; v < session.views.size(); ++v) {
       char name[64];
       std::snprintf(name, sizeof name, "truth/view_%02zu_labels.pcd", v);
-      auto l = core::readLabelPcd(*path / name);
+      auto l = core::readLabelPcd(plant->dir / name);
       if (!l) return 1;
       labels.push_back(std::move(*l));
     }
-    const core::MergedCloud merged = core::mergeViews(*session, {});
+    const core::MergedCloud merged = core::mergeViews(session, {});
 
     // Oracle: each truth leaf's own points, skeleton anchored at the true base.
-    for (const core::LeafTruth& leaf : truth->leaves) {
+    for (const core::LeafTruth& leaf : truth.leaves) {
       std::vector<Eigen::Vector3f> trusted, all;
       for (std::size_t p = 0; p < merged.points_base.size(); ++p) {
         if (labels[merged.view_index[p]].labels[merged.pixel_index[p]] != core::leafLabel(leaf.index)) continue;
         all.push_back(merged.points_base[p]);
         if (merged.confidence[p] >= 0.5f) trusted.push_back(merged.points_base[p]);
       }
-      const bool whorl = leaf.index == static_cast<int>(truth->leaves.size());
+      const bool whorl = leaf.index == static_cast<int>(truth.leaves.size());
       core::LeafBaseHint hint;
       hint.anchor_base = leaf.base_base;
       core::LeafSkeletonParams sp;
@@ -166,20 +168,20 @@ int main(int argc, char** argv) {
     }
 
     // The pipeline, leaves matched by position.
-    auto out = core::runPipeline(*session, opt.pipeline, quiet);
+    auto out = core::runPipeline(session, opt.pipeline, quiet);
     if (!out) return 1;
     const core::PlantTraits& t = out->traits.traits;
-    const core::PlantEvaluation ev = core::evaluatePlant(t, *truth);
-    truth_total += truth->leaf_count;
+    const core::PlantEvaluation ev = core::evaluatePlant(t, truth);
+    truth_total += truth.leaf_count;
     spurious += ev.spurious_leaves;
-    std::vector<bool> found(truth->leaves.size() + 1, false);
+    std::vector<bool> found(truth.leaves.size() + 1, false);
     for (const core::LeafMatch& m : ev.matches) {
       found[m.truth_index] = true;
-      const core::LeafTruth& lt = truth->leaves[m.truth_index - 1];
+      const core::LeafTruth& lt = truth.leaves[m.truth_index - 1];
       const core::LeafTraits& lm = t.leaves[m.measured_index - 1];
       if (!lm.length_m) continue;
       const double e = (*lm.length_m - lt.length_m) / lt.length_m * 100;
-      if (m.truth_index != static_cast<int>(truth->leaves.size())) {
+      if (m.truth_index != static_cast<int>(truth.leaves.size())) {
         if (lm.width_m) width_err.push_back((*lm.width_m - lt.width_m) / lt.width_m * 100);
         if (opt.verbose && lm.width_m && std::abs(*lm.width_m - lt.width_m) > 0.5 * lt.width_m)
           std::printf("   plant %d leaf %d: width %.1f mm, truth %.1f mm (length %.0f mm, %zu points)\n", i, m.truth_index,
@@ -188,26 +190,26 @@ int main(int argc, char** argv) {
         base_dz_mm.push_back((lm.base_base.z() - lt.base_base.z()) * 1000);
         base_dr_mm.push_back((lm.base_base - lt.base_base).head<2>().norm() * 1000);
       }
-      (m.truth_index == static_cast<int>(truth->leaves.size()) ? pipeline_whorl : pipeline_err).push_back(e);
+      (m.truth_index == static_cast<int>(truth.leaves.size()) ? pipeline_whorl : pipeline_err).push_back(e);
       if (opt.verbose && std::abs(e) > 15)
         std::printf("   plant %d leaf %d/%zu: %+.0f %% (truth %.0f mm, %zu points, base dz %+.0f mm, tip %.0f mm off)\n", i,
-                    m.truth_index, truth->leaves.size(), e, lt.length_m * 1000, lm.points,
+                    m.truth_index, truth.leaves.size(), e, lt.length_m * 1000, lm.points,
                     (lm.base_base.z() - lt.base_base.z()) * 1000, (lm.tip_base - lt.tip_base).norm() * 1000);
     }
     for (std::size_t k = 1; k < found.size(); ++k) {
       if (found[k]) continue;
       ++missed;
-      missed_whorl += k == truth->leaves.size();
+      missed_whorl += k == truth.leaves.size();
     }
-    if (t.stem_diameter_m) diameter_mm.push_back((*t.stem_diameter_m - truth->stem_diameter_m) * 1000);
-    if (t.stem_height_m) stem_err.push_back((*t.stem_height_m - truth->stem_height_m) / truth->stem_height_m * 100);
+    if (t.stem_diameter_m) diameter_mm.push_back((*t.stem_diameter_m - truth.stem_diameter_m) * 1000);
+    if (t.stem_height_m) stem_err.push_back((*t.stem_height_m - truth.stem_height_m) / truth.stem_height_m * 100);
     if (opt.verbose) {
-      std::printf("plant %d V%d: truth %d measured %d missed", i, 2 + static_cast<int>(seed % 4), truth->leaf_count,
+      std::printf("plant %d V%d: truth %d measured %d missed", i, 2 + static_cast<int>(seed % 4), truth.leaf_count,
                   t.leaf_count);
       for (std::size_t k = 1; k < found.size(); ++k)
-        if (!found[k]) std::printf(" %zu(%.0fmm)", k, truth->leaves[k - 1].length_m * 1000);
+        if (!found[k]) std::printf(" %zu(%.0fmm)", k, truth.leaves[k - 1].length_m * 1000);
       std::printf(" spurious %d stem %.0f/%.0f mm\n", ev.spurious_leaves, t.stem_height_m.value_or(0) * 1000,
-                  truth->stem_height_m * 1000);
+                  truth.stem_height_m * 1000);
     }
   }
   fs::remove_all(dir);

@@ -31,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/pcd_io.h"
+#include "bench/simulated_plant.h"
 #include "core/pipeline.h"
 #include "core/trait_evaluation.h"
 #include "core/truth.h"
@@ -253,19 +254,13 @@ int main(int argc, char** argv) {
   std::vector<core::PlantTruth> truths;
   core::NullProgress quiet;
   for (int i = 0; i < opt.plants; ++i) {
-    devices::sim::SimulatedSessionParams params;
-    const auto seed = static_cast<std::uint64_t>(opt.seed + i);
-    params.plant.stage = static_cast<devices::sim::GrowthStage>(2 + seed % 4);
-    auto path = devices::sim::simulateSession(params, seed, dir, "2026-12-14T10:00:00Z", quiet);
-    if (!path) {
-      std::fprintf(stderr, "simulation failed: %s\n", path.error().message.c_str());
+    auto plant = bench::simulatePlant({}, static_cast<std::uint64_t>(opt.seed + i), dir);
+    if (!plant) {
+      std::fprintf(stderr, "simulation failed: %s\n", plant.error().message.c_str());
       return 1;
     }
-    auto session = core::loadSession(*path);
-    auto truth = core::readTruth(*path);
-    if (!session || !truth) return 1;
-    sessions.push_back(std::move(*session));
-    truths.push_back(std::move(*truth));
+    sessions.push_back(std::move(plant->session));
+    truths.push_back(std::move(plant->truth));
   }
   fs::remove_all(dir);
 

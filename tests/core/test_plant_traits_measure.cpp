@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/mixed_pixel_recovery.h"
 #include "core/pipeline.h"
 #include "core/types.h"
 #include "core/workspace_crop.h"

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/mixed_pixel_recovery.h"
 #include "core/types.h"
 #include "core/workspace_crop.h"
 #include "tests/core/sim_cloud_fixture.h"
@@ -165,8 +164,8 @@ TEST(StemLeafSegmentation, UntrustedPointsDoNotShapeTheSegmentation) {
   EXPECT_EQ(segmentStemLeaves(cloud, kSoil, params).leaves.size(), 4u) << "trusted, it would be";
 }
 
-/// Simulated plants, the robust method on the recommended front end (mixed-pixel recovery
-/// on the merged views, then the crop), against the simulator's truth.
+/// Simulated plants, the robust method on the merged, cropped views (mixed pixels left in:
+/// the segmentation does not trust them), against the simulator's truth.
 class SimulatedSegmentation : public ::testing::TestWithParam<int> {};
 
 TEST_P(SimulatedSegmentation, LeafCountAndStemHeightNearTruth) {
@@ -174,8 +173,7 @@ TEST_P(SimulatedSegmentation, LeafCountAndStemHeightNearTruth) {
   core::testing::TempDir dir("seg");
   const auto c = core::testing::simulateCase(core::testing::simParams(static_cast<devices::sim::GrowthStage>(2 + seed % 4)),
                                        static_cast<std::uint64_t>(seed), dir.path());
-  MergedCloud merged = mergeViews(c.session, {});
-  merged = recoverMixedPixels(std::move(merged), viewGeometry(c.session)).cloud;
+  const MergedCloud merged = mergeViews(c.session, {});
   const CropResult crop = cropToWorkspace(merged, c.session.manifest.workspace);
   ASSERT_TRUE(crop.soil_found);
   const StemLeafSegmentation seg = segmentStemLeaves(crop.plant, crop.soil_height_m);
