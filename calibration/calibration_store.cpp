@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibration/calibration_store.h"
 
-#include <Eigen/SVD>
+#include "core/thesis_mountings.h"
+
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
@@ -13,24 +14,11 @@ using core::JsonReader;
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& m) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  // A reflection (det -1) would be the nearest orthogonal matrix but not a rotation.
-  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixU() * d * svd.matrixV().transpose();
-}
 
 CalibrationSet dimensionMethodDefaults() {
   CalibrationSet c;
-  Eigen::Matrix3d r_tof;
-  r_tof << -0.9998, 0.0174, -0.0006,  //
-      -0.0175, -0.9992, 0.0349,       //
-      0.0000, 0.0349, 0.9994;
-  c.tof.T_flange_sensor.linear() = nearestRotation(r_tof);
-  c.tof.T_flange_sensor.translation() = Eigen::Vector3d(-30.69, -69.03, 120.96) * 1e-3;
-  c.dslr.T_flange_sensor.linear() = Eigen::Vector3d(-1, -1, 1).asDiagonal();
-  c.dslr.T_flange_sensor.translation() = Eigen::Vector3d(5.213, 11.129, 106.025) * 1e-3;
+  c.tof.T_flange_sensor = core::thesisFlangeTof();
+  c.dslr.T_flange_sensor = core::thesisFlangeDslr();
   for (MountingCalibration* m : {&c.tof, &c.dslr, &c.gripper}) {
     m->method = "dimension";
     m->date = "2014-01-01";  // the thesis's bracket drawing; no exact date is known

@@ -46,15 +46,11 @@ struct CalibrationSet {
   DslrIntrinsics dslr_intrinsics;
 };
 
-/// The nearest rotation to `m` in the Frobenius norm (SVD, U * V^T with the sign fixed so the
-/// determinant is +1). Used for transforms typed in from drawings, which are rounded.
-Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& m);
-
 /// The thesis's dimension-method values (issue 6): ToF rotation rows [-0.9998 0.0174 -0.0006;
 /// -0.0175 -0.9992 0.0349; 0 0.0349 0.9994], translation [-30.69 -69.03 120.96] mm; DSLR
 /// diag(-1,-1,1), [5.213 11.129 106.025] mm; gripper identity (the thesis gives no drawing value).
 /// The printed ToF rotation is rounded to four decimals and not exactly orthonormal (its columns
-/// are off by up to ~1e-3), so it is replaced by its nearest rotation (nearestRotation).
+/// are off by up to ~1e-3), so it is replaced by its nearest rotation (core/thesis_mountings.h).
 /// DSLR intrinsics are left uncalibrated (method "none").
 CalibrationSet dimensionMethodDefaults();
 

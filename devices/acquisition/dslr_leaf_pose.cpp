@@ -41,13 +41,6 @@ std::vector<double> standoffs(const DslrPoseOptions& o) {
 
 }  // namespace
 
-core::Pose defaultFlangeDslr() {
-  core::Pose T = core::Pose::Identity();
-  T.linear() = Eigen::Vector3d(-1, -1, 1).asDiagonal();
-  T.translation() = Eigen::Vector3d(5.213, 11.129, 106.025) * 1e-3;
-  return T;
-}
-
 core::Pose dslrPoseAtLeaf(const LeafTargetFrame& leaf, double standoff_m, double roll_rad) {
   const Eigen::Matrix3d R_leaf = leaf.T_base_leaf.linear();
   const Eigen::Vector3d n = R_leaf.col(2);

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "core/thesis_mountings.h"
 #include "core/types.h"
 #include "devices/acquisition/leaf_target_frame.h"
 #include "devices/acquisition/station_config.h"
@@ -13,12 +14,9 @@
 /// Where the arm puts the DSLR to image a leaf centre, and whether it can.
 namespace phenoarm::devices {
 
-/// The thesis's DSLR mounting (dimension method): rotation diag(-1, -1, 1), translation
-/// [5.213, 11.129, 106.025] mm. Callers with a calibration pass their own T_flange_dslr.
-core::Pose defaultFlangeDslr();
-
 struct DslrPoseOptions {
-  core::Pose T_flange_dslr = defaultFlangeDslr();
+  /// The thesis's dimension-method mounting; callers with a calibration pass their own.
+  core::Pose T_flange_dslr = core::thesisFlangeDslr();
   double standoff_m = 0.20;        ///< the thesis's fixed distance to the leaf centre
   double min_standoff_m = 0.18;    ///< focus range tried when the nominal pose is refused
   double max_standoff_m = 0.25;

@@ -38,7 +38,7 @@ inline constexpr double kSimPlantKeepOutRadiusM = 0.41;
 sim::SceneParams acquisitionSceneParams();
 
 /// The station of a simulated scene (scene.h): the plant on the pot axis at the soil
-/// surface, the thesis calibration (defaultFlangeTof), the crop box the simulator writes, and
+/// surface, the thesis calibration (sim::simulatedCalibration), the crop box the simulator writes, and
 /// a safety config made for this station rather than defaultSafetyConfig():
 /// - flange and camera boxes: the thesis working volume (x -330..642, y -642..642,
 ///   z 0..859 mm; z >= 0 keeps both bodies at least the pedestal's height above the table);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "devices/sim/mesh_scan.h"
 
+#include "core/thesis_mountings.h"
+
 #include "devices/sim/scene.h"
 #include "devices/sim/tof_camera_sim.h"
 
@@ -16,7 +18,7 @@ MeshScan scanMeshInStation(const Mesh& plant_mesh_base, const SimulatedSessionPa
   core::SessionManifest& m = scan.session.manifest;
   m.id = id;
   m.plant.id = id;
-  m.calibration.T_flange_tof = defaultFlangeTof();
+  m.calibration.T_flange_tof = core::thesisFlangeTof();
   m.calibration.tof_intrinsics.width = params.camera.width;
   m.calibration.tof_intrinsics.height = params.camera.height;
   m.calibration.source = "simulation: thesis dimension method (bracket drawing)";

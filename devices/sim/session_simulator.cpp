@@ -10,6 +10,7 @@
 #include "core/pcd_io.h"
 #include "core/pose.h"
 #include "core/session.h"
+#include "core/thesis_mountings.h"
 #include "core/truth.h"
 #include "core/units.h"
 
@@ -53,26 +54,7 @@ std::string formatUtc(std::tm tm, int add_seconds, const char* format) {
   return out.str();
 }
 
-Pose translationRotation(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-  Pose T = Pose::Identity();
-  T.linear() = R;
-  T.translation() = t;
-  return T;
-}
-
-core::CalibrationInfo defaultCalibration(const TofCameraParams& camera) {
-  core::CalibrationInfo calib;
-  calib.T_flange_tof = defaultFlangeTof();
-  // Thesis dimension method for the DSLR: rotation diag(-1, -1, 1).
-  calib.T_flange_dslr = translationRotation(Eigen::Vector3d(-1, -1, 1).asDiagonal().toDenseMatrix(),
-                                            Eigen::Vector3d(5.213, 11.129, 106.025) * 1e-3);
-  calib.T_flange_gripper = Pose::Identity();
-  calib.T_flange_gripper.translation() = Eigen::Vector3d(0, 0, 0.150);
-  calib.tof_intrinsics.width = camera.width;
-  calib.tof_intrinsics.height = camera.height;
-  calib.source = "simulation: thesis dimension method (bracket drawing)";
-  return calib;
-}
+}  // namespace
 
 core::Workspace workspaceAround(const SceneParams& scene) {
   core::Workspace ws;
@@ -85,17 +67,16 @@ core::Workspace workspaceAround(const SceneParams& scene) {
   return ws;
 }
 
-}  // namespace
-
-Pose defaultFlangeTof() {
-  Eigen::Matrix3d R;
-  R << -0.9998, 0.0174, -0.0006,  //
-      -0.0175, -0.9992, 0.0349,   //
-      0.0000, 0.0349, 0.9994;
-  // The drawing's rounded rows are not exactly orthonormal; project onto the nearest rotation.
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return translationRotation(svd.matrixU() * svd.matrixV().transpose(),
-                             Eigen::Vector3d(-30.69, -69.03, 120.96) * 1e-3);
+core::CalibrationInfo simulatedCalibration(const TofCameraParams& camera) {
+  core::CalibrationInfo calib;
+  calib.T_flange_tof = core::thesisFlangeTof();
+  calib.T_flange_dslr = core::thesisFlangeDslr();
+  calib.T_flange_gripper = Pose::Identity();
+  calib.T_flange_gripper.translation() = Eigen::Vector3d(0, 0, 0.150);
+  calib.tof_intrinsics.width = camera.width;
+  calib.tof_intrinsics.height = camera.height;
+  calib.source = "simulation: thesis dimension method (bracket drawing)";
+  return calib;
 }
 
 std::vector<Pose> planViewArc(const Eigen::Vector3d& target_base, const ViewArc& arc) {
@@ -111,7 +92,10 @@ std::vector<Pose> planViewArc(const Eigen::Vector3d& target_base, const ViewArc&
     R.col(0) = x_cam;
     R.col(1) = y_cam;
     R.col(2) = z_cam;
-    poses.push_back(translationRotation(R, target_base - arc.distance_m * z_cam));
+    Pose T = Pose::Identity();
+    T.linear() = R;
+    T.translation() = target_base - arc.distance_m * z_cam;
+    poses.push_back(T);
   }
   return poses;
 }
@@ -142,7 +126,7 @@ core::Result<fs::path> simulateSession(const SimulatedSessionParams& params, std
   manifest.devices["arm"] = {{"model", "RV-3SD"}, {"controller", "CR1D"}, {"backend", "sim"}, {"address", ""}};
   manifest.devices["tof"] = {{"model", "SR4000"}, {"backend", "sim"}, {"serial", ""}};
   manifest.devices["dslr"] = {{"model", "EOS 6D"}, {"backend", "sim"}};
-  manifest.calibration = defaultCalibration(params.camera);
+  manifest.calibration = simulatedCalibration(params.camera);
   manifest.workspace = workspaceAround(params.scene);
 
   const fs::path final_dir = out_root / manifest.id;

@@ -8,6 +8,7 @@
 
 #include "core/progress.h"
 #include "core/result.h"
+#include "core/session.h"
 #include "core/types.h"
 #include "devices/sim/maize_plant.h"
 #include "devices/sim/scene.h"
@@ -15,8 +16,14 @@
 
 namespace phenoarm::devices::sim {
 
-/// The thesis's "dimension method" mounting of the ToF camera on the flange.
-core::Pose defaultFlangeTof();
+/// What simulated sessions record as their calibration: the thesis's dimension-method
+/// mountings (core/thesis_mountings.h), a gripper 150 mm along the flange axis, and the
+/// camera's image size.
+core::CalibrationInfo simulatedCalibration(const TofCameraParams& camera);
+
+/// The working volume simulated sessions record: a box 0.8 m across around the pot axis,
+/// from 30 mm below the soil to 0.9 m above it, and the table height.
+core::Workspace workspaceAround(const SceneParams& scene);
 
 /// Where the simulated views look from: an arc around the plant at a distance and elevation.
 /// The defaults are reachable by an RV-3SD standing 0.4 m above the plant's table (see

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibration/calibration_store.h"
+#include "core/thesis_mountings.h"
 
 #include <gtest/gtest.h>
 
@@ -31,7 +32,7 @@ TEST(NearestRotation, ThesisTofRotationBecomesOrthonormalAndStaysClose) {
   printed << -0.9998, 0.0174, -0.0006, -0.0175, -0.9992, 0.0349, 0.0000, 0.0349, 0.9994;
   // The printed matrix is not a rotation: R^T R is off identity by more than rounding to 1e-4.
   EXPECT_GT((printed.transpose() * printed - Eigen::Matrix3d::Identity()).norm(), 1e-4);
-  const Eigen::Matrix3d r = nearestRotation(printed);
+  const Eigen::Matrix3d r = core::nearestRotation(printed);
   EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 1e-12);
   EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
   // Four printed decimals: each entry may move by about the rounding error, not more.

@@ -31,7 +31,7 @@ LeafTargetFrame levelLeaf(const Eigen::Vector3d& centre) {
 JointVector powerUpJoints() { return MelfaSimOptions{}.start_joints; }
 
 TEST(DslrLeafPose, DefaultMountingIsTheThesisDimensionMethod) {
-  const core::Pose T = defaultFlangeDslr();
+  const core::Pose T = DslrPoseOptions{}.T_flange_dslr;
   EXPECT_TRUE(T.linear().isApprox(Eigen::Vector3d(-1, -1, 1).asDiagonal().toDenseMatrix()));
   EXPECT_LT((T.translation() - Eigen::Vector3d(0.005213, 0.011129, 0.106025)).norm(), 1e-12);
 }
