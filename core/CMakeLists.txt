@@ -1,4 +1,7 @@
 # Qt-free, VTK-free core: types, session store, cloud processing, traits.
+# The trait database (core/trait_store*.cpp) uses the SQLite C API.
+find_package(SQLite3 REQUIRED)
+
 file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(phenoarm_core STATIC ${core_sources})
 target_include_directories(phenoarm_core PUBLIC ${PROJECT_SOURCE_DIR})
@@ -6,4 +9,4 @@ target_include_directories(phenoarm_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(phenoarm_core PUBLIC PHENOARM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(phenoarm_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE phenoarm_warnings ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE phenoarm_warnings ${PCL_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs SQLite::SQLite3)

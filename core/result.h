@@ -16,6 +16,9 @@ enum class ErrorCode {
   Timeout,       ///< a device did not answer in time
   Device,        ///< a device answered with an error
   Cancelled,     ///< the user or caller cancelled the work
+  /// A device answered with something its protocol does not allow (garbage, a truncated or
+  /// unknown reply): a wrong service on the port, protocol settings or a line fault.
+  Protocol,
 };
 
 /// An expected failure: what went wrong and what to do about it.

@@ -9,10 +9,14 @@ packages=(
   # libraries (see docs/ and ../shared/docs/qt6-vtk-pcl-on-debian12.md)
   qt6-base-dev libqt6opengl6-dev libvtk9-dev libpcl-dev libopencv-dev
   libeigen3-dev libboost-dev nlohmann-json3-dev libgtest-dev
+  # the trait database (core/trait_store.cpp)
+  libsqlite3-dev
   # the real DSLR backend (devices/dslr/gphoto2_dslr.cpp)
   libgphoto2-dev
   # GLCM reference tests and bench (scikit-image's graycomatrix/graycoprops)
   python3-skimage
+  # OLS effect-test reference tests (statsmodels' ols and anova_lm, scripts/ols_reference.py)
+  python3-statsmodels
   # headless GUI runs and screenshots
   xvfb xauth libgl1-mesa-dri xdotool imagemagick
   # the Open3D comparison in bench-pipeline (bench/open3d_thesis.py)

@@ -18,6 +18,9 @@ endfunction()
 
 # The core's filtering tests measure against simulated sessions, hence the simulator.
 phenoarm_test_suite(test_core core phenoarm_devices phenoarm_core)
+# The trait store's crash test drives SQLite directly (a VFS that dies mid-write).
+find_package(SQLite3 REQUIRED)
+target_link_libraries(test_core PRIVATE SQLite::SQLite3)
 phenoarm_test_suite(test_devices devices phenoarm_devices phenoarm_core)
 phenoarm_test_suite(test_calibration calibration phenoarm_calibration phenoarm_devices phenoarm_core)
 if(PHENOARM_BUILD_GUI)
@@ -34,7 +37,20 @@ endif()
 add_test(NAME CliEndToEnd COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_end_to_end.sh $<TARGET_FILE:phenoarm-cli>)
 set_tests_properties(CliEndToEnd PROPERTIES TIMEOUT 300)
 
+# The trait database from the command line (db import twice, db export equals export, bad input).
+add_test(NAME CliDb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_db.sh $<TARGET_FILE:phenoarm-cli>)
+set_tests_properties(CliDb PROPERTIES TIMEOUT 300)
+
+# Batch statistics and the effect test from the command line (known effect, refusals).
+add_test(NAME CliStats COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_stats.sh $<TARGET_FILE:phenoarm-cli>)
+set_tests_properties(CliStats PROPERTIES TIMEOUT 60)
+
 # Acquisition against melfa-sim on loopback (acquire, process, alarm mid-sequence, bad input).
 add_test(NAME CliAcquire COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_acquire.sh
          $<TARGET_FILE:phenoarm-cli> $<TARGET_FILE:melfa-sim>)
 set_tests_properties(CliAcquire PROPERTIES TIMEOUT 120)
+
+# DSLR hand-eye calibration against melfa-sim (known mounting recovered, refusals, arm alarm).
+add_test(NAME CliCalibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_calibrate.sh
+         $<TARGET_FILE:phenoarm-cli> $<TARGET_FILE:melfa-sim>)
+set_tests_properties(CliCalibrate PROPERTIES TIMEOUT 120)

@@ -8,22 +8,24 @@
 #include "app/cli/commands.h"
 #include "app/cli/session_dirs.h"
 #include "core/pipeline.h"
+#include "core/trait_store.h"
 
 namespace phenoarm::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: phenoarm-cli process [--jobs J] [--method thesis|robust] SESSION_DIR...\n"
+    "usage: phenoarm-cli process [--jobs J] [--method thesis|robust] [--db FILE] SESSION_DIR...\n"
     "  Runs the 3D pipeline on each session and writes its results/ (traits.json,\n"
     "  segmented.pcd). A folder of sessions stands for every session in it.\n"
     "  --jobs J     sessions processed in parallel (default 1)\n"
-    "  --method M   stem/leaf segmentation: robust (default) or thesis\n";
+    "  --method M   stem/leaf segmentation: robust (default) or thesis\n"
+    "  --db FILE    also record each processed session in this trait database (see 'db')\n";
 
 }  // namespace
 
 int runProcessCommand(int argc, char** argv) {
   int exit_code = 0;
-  auto args = parseCommandArgs(argc, argv, "process", kUsage, {"jobs", "method"}, {}, exit_code);
+  auto args = parseCommandArgs(argc, argv, "process", kUsage, {"jobs", "method", "db"}, {}, exit_code);
   if (!args) return exit_code;
   auto jobs = args->integer("jobs", 1, 1, 256);
   if (!jobs) {
@@ -45,6 +47,17 @@ int runProcessCommand(int argc, char** argv) {
     return 2;
   }
 
+  // Opened before the work, so a bad database file fails at once rather than after it.
+  std::optional<core::TraitStore> store;
+  if (auto db = args->value("db")) {
+    auto opened = core::TraitStore::open(*db);
+    if (!opened) {
+      std::cerr << "phenoarm-cli process: " << opened.error().message << "\n";
+      return 1;
+    }
+    store = std::move(*opened);
+  }
+
   // Workers take the next session from a shared counter; output lines are serialised.
   std::atomic<std::size_t> next{0};
   std::atomic<int> failures{0};
@@ -57,7 +70,14 @@ int runProcessCommand(int argc, char** argv) {
       auto result = core::processSession(dir, params, progress);
       std::lock_guard<std::mutex> lock(print);
       ++done;
-      if (result) {
+      // Recorded from the files just written, as 'db import' would (under the lock: one writer).
+      auto recorded = result && store ? store->importSession(dir)
+                                      : core::Result<core::ImportOutcome>(core::ImportOutcome::Added);
+      if (result && !recorded) {
+        ++failures;
+        std::cerr << "[" << done << "/" << sessions->size() << "] " << dir.string()
+                  << ": processed but not recorded: " << recorded.error().message << "\n";
+      } else if (result) {
         std::cout << "[" << done << "/" << sessions->size() << "] " << dir.string() << ": "
                   << result->traits.leaf_count << " leaves, " << result->traits.warnings.size() << " warnings, "
                   << result->timing_ms.at("total") << " ms\n";

@@ -14,6 +14,13 @@ int runProcessCommand(int argc, char** argv);
 /// `phenoarm-cli export --csv OUT.csv SESSION_DIR...`.
 int runExportCommand(int argc, char** argv);
 
+/// `phenoarm-cli db import|export ...`: the SQLite trait database (core/trait_store.h).
+int runDbCommand(int argc, char** argv);
+
+/// `phenoarm-cli stats --csv TRAITS.csv [--labels ELISA.csv] [--trait NAME]`: batch statistics
+/// and the infection effect test of an exported trait table.
+int runStatsCommand(int argc, char** argv);
+
 /// `phenoarm-cli evaluate SESSION_DIR...`: accuracy against truth/.
 int runEvaluateCommand(int argc, char** argv);
 
@@ -28,5 +35,8 @@ int acquireFromCommandLine(int argc, char** argv, const char* command, std::file
 int runRunCommand(int argc, char** argv);
 
 int runCalibrationInitCommand(int argc, char** argv);
+
+/// `phenoarm-cli calibrate dslr --arm HOST:PORT --out FILE ...`: DSLR hand-eye calibration.
+int runCalibrateCommand(int argc, char** argv);
 
 }  // namespace phenoarm::app

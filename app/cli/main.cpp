@@ -14,8 +14,11 @@ constexpr const char* kUsage =
     "  acquire    drive the arm through the views and record a session (melfa-sim or a controller)\n"
     "  run        acquire a session as `acquire` does, then process it\n"
     "  calibration-init  write a calibration file with the thesis's dimension-method mountings\n"
+    "  calibrate  hand-eye calibration of the DSLR: board views through the arm (calibrate dslr)\n"
     "  process    run the 3D pipeline on sessions and write their results\n"
     "  export     write the tidy trait table (CSV) of processed sessions\n"
+    "  db         record sessions in the trait database (import) and export tables from it\n"
+    "  stats      batch statistics and the infection effect test of an exported trait table\n"
     "  evaluate   compare results with the truth of simulated sessions\n"
     "Run 'phenoarm-cli COMMAND --help' for the options of a command.\n";
 
@@ -35,8 +38,11 @@ int main(int argc, char** argv) {
   if (command == "acquire") return phenoarm::app::runAcquireCommand(argc, argv);
   if (command == "run") return phenoarm::app::runRunCommand(argc, argv);
   if (command == "calibration-init") return phenoarm::app::runCalibrationInitCommand(argc, argv);
+  if (command == "calibrate") return phenoarm::app::runCalibrateCommand(argc, argv);
   if (command == "process") return phenoarm::app::runProcessCommand(argc, argv);
   if (command == "export") return phenoarm::app::runExportCommand(argc, argv);
+  if (command == "db") return phenoarm::app::runDbCommand(argc, argv);
+  if (command == "stats") return phenoarm::app::runStatsCommand(argc, argv);
   if (command == "evaluate") return phenoarm::app::runEvaluateCommand(argc, argv);
   std::cerr << "phenoarm-cli: unknown command '" << command << "'\n" << kUsage;
   return 2;

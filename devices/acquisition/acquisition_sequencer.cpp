@@ -67,8 +67,13 @@ bool isSafeId(const std::string& id) {
   return true;
 }
 
+// The failures after which the driver has closed the connection and reconnects: a silent or
+// lost connection, or a reply it could not decode. A Timeout on a motion command leaves the
+// controller's state as unknown as a garbled reply does, and the retry sends the same checked
+// target again, so all three are retried alike; a persistent cause (a wrong service on the
+// port) fails again at the reconnect with the same Protocol message.
 bool retryable(ErrorCode code) {
-  return code == ErrorCode::Timeout || code == ErrorCode::Io;
+  return code == ErrorCode::Timeout || code == ErrorCode::Io || code == ErrorCode::Protocol;
 }
 
 /// Arm::moveTo with a helper thread that turns progress.cancelled() into Arm::requestStop()
@@ -77,9 +82,12 @@ core::Status watchedMove(Arm& arm, const core::Pose& target, const MoveOptions& 
                          core::Progress& progress) {
   std::atomic<bool> done{false};
   std::thread watcher([&] {
-    // Keeps asking: moveTo() clears a stop request made before it started.
+    // One request is enough: it latches until the next acquisition clears it.
     while (!done) {
-      if (progress.cancelled()) arm.requestStop();
+      if (progress.cancelled()) {
+        arm.requestStop();
+        break;
+      }
       std::this_thread::sleep_for(kCancelPoll);
     }
   });
@@ -151,6 +159,9 @@ double angleDeg(const core::Pose& a, const core::Pose& b) {
 AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionRequest& request,
                                  const fs::path& out_root, const SequencerOptions& options,
                                  core::Progress& progress) {
+  // A stop requested before this acquisition (the Stop button after the last one) must not
+  // cancel it; one requested from here on latches in the driver and cancels the next move.
+  arm.clearStop();
   AcquisitionResult result;
   auto fail = [&](core::Error e) {
     result.status = std::move(e);

@@ -40,9 +40,10 @@ struct AcquisitionRequest {
 struct SequencerOptions {
   /// Wait after the arm reports standstill before capturing (vibration dies down).
   std::chrono::milliseconds settle{200};
-  /// A move or capture that fails with Timeout or Io (a lost or silent connection) is tried
-  /// again this many times (the driver reconnects). Controller alarms (Device), refused
-  /// targets and cancellation are never retried: an alarm needs its cause removed first.
+  /// A move or capture that fails with Timeout, Io or Protocol (a silent or lost connection,
+  /// an undecodable reply: the driver closed the connection) is tried again this many times
+  /// (the driver reconnects). Controller alarms (Device), refused targets and cancellation are
+  /// never retried: an alarm needs its cause removed first.
   int retries = 1;
   /// The pose read back after the capture may differ from the one before by this much, else
   /// the arm moved during the capture and the view is refused.
@@ -83,10 +84,13 @@ inline constexpr const char* kIncompleteMarker = "incomplete.json";
 /// folder is rewritten after every view, so even a crash loses no recorded view or pose.
 /// Cancellation (progress.cancelled()) is checked between steps and, from a helper thread
 /// every 10 ms while a move runs, stops the move through Arm::requestStop(); so cancelled()
-/// must be thread-safe (core::CancelFlag is). Failures: InvalidInput for a bad request (unreachable
-/// plan, bad plant id, existing session folder) before anything moves; the device's error, with the
-/// view and step named and where the partial data is, after. The arm must be connected; `arm` and
-/// `camera` are used from the calling thread only.
+/// must be thread-safe (core::CancelFlag is). It starts with Arm::clearStop(), so a stop
+/// requested before the call does not cancel it; Arm::requestStop() from anywhere during the
+/// call (e.g. while a frame is captured) cancels it at its next move (after the last move
+/// the session is finished: nothing moves any more). Failures: InvalidInput for a bad request
+/// (unreachable plan, bad plant id, existing session folder) before anything moves; the device's
+/// error, with the view and step named and where the partial data is, after. The arm must be
+/// connected; `arm` and `camera` are used from the calling thread only.
 AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionRequest& request,
                                  const std::filesystem::path& out_root,
                                  const SequencerOptions& options, core::Progress& progress);

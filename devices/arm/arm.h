@@ -30,9 +30,10 @@ struct MoveOptions {
 
 /// A robot arm driven synchronously with timeouts. All methods but requestStop() must be
 /// called from one thread (the application's arm worker). Expected failures are values:
-/// Timeout (no answer in time), Io (connection lost), Device (the controller refused or
-/// raised an alarm), InvalidInput (unsafe or unreachable target, malformed reply),
-/// Cancelled (requestStop()).
+/// Timeout (no answer in time), Io (connection lost), Protocol (an undecodable or malformed
+/// reply: wrong service on the port, protocol settings), Device (the controller refused or
+/// raised an alarm), InvalidInput (unsafe or unreachable target), Cancelled (requestStop()).
+/// Timeout, Io and Protocol leave the connection closed; the next call reconnects.
 class Arm {
  public:
   virtual ~Arm() = default;
@@ -57,8 +58,14 @@ class Arm {
   /// Reads the controller's state.
   virtual core::Result<ArmStatus> status() = 0;
   /// Thread-safe: makes a running moveTo() stop the arm, turn the servo off and return
-  /// Cancelled. Cleared by the next moveTo().
+  /// Cancelled. The request latches: made while no move runs (between moves, during a
+  /// capture), it makes the next moveTo() stop the arm, turn the servo off and return
+  /// Cancelled without moving; every moveTo() does so until clearStop().
   virtual void requestStop() = 0;
+  /// Forgets a requestStop(), so moves run again. From the arm thread, while no move runs;
+  /// call it when new work starts (acquireSession() does), never to override a stop that
+  /// belongs to the current work.
+  virtual void clearStop() = 0;
   /// Servo off, release the operation right and close the connection. Idempotent.
   virtual core::Status shutdown() = 0;
 };

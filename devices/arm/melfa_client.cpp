@@ -116,8 +116,12 @@ core::Result<MelfaReply> MelfaClient::exchange(int slot, const std::string& comm
   auto reply = decodeMelfaReply(line);
   if (!reply) {
     closeSocket();  // the stream can no longer be trusted to be in step
-    return makeError(ErrorCode::InvalidInput, "Reply to \"" + command + "\" from " + where +
-                                                  " is unusable: " + reply.error().message);
+    return makeError(
+        ErrorCode::Protocol,
+        "Reply to \"" + command + "\" from " + where + " is unusable: " + reply.error().message +
+            " The connection was closed and is re-opened on the next command. If "
+            "this repeats, check the controller's protocol settings and that port " +
+            std::to_string(opt_.port) + " is its R-protocol port, not another service.");
   }
   return reply;
 }
@@ -260,7 +264,8 @@ core::Status MelfaClient::connect() {
 }
 
 core::Status MelfaClient::moveTo(const core::Pose& T, const MoveOptions& options) {
-  stop_requested_ = false;
+  // A stop requested before this move (between moves, during a capture) still holds.
+  if (stop_requested_) return cancelledByStop("before the move started");
   if (auto s = checkSafeTarget(opt_.safety, T); !s) return s;
   if (auto c = ensureConnected(); !c) return c;
   ArmConfiguration config;
@@ -287,6 +292,8 @@ core::Status MelfaClient::moveTo(const core::Pose& T, const MoveOptions& options
       }
     }
   }
+  // The last point before the arm is commanded: a stop requested while planning wins.
+  if (stop_requested_) return cancelledByStop("before the move was sent");
   const MelfaCartesian target = fromPose(T, config.fl1(), config.fl2());
   const std::string var = kTargetVariable;
   if (auto r = request(kMelfaEditSlot, "EXEC" + var + "=" + formatPositionLiteral(target)); !r)
@@ -357,12 +364,7 @@ core::Status MelfaClient::waitForArrival(const core::Pose& target) {
   int idle_polls = 0;
   while (true) {
     std::this_thread::sleep_for(opt_.poll_interval);
-    if (stop_requested_) {
-      auto s = stopAndServoOff();
-      return makeError(ErrorCode::Cancelled,
-                       std::string("Move cancelled: the arm was stopped") +
-                           (s ? " and its servo turned off." : ", but " + s.error().message));
-    }
+    if (stop_requested_) return cancelledByStop("during the move");
     bool arrived = false;
     if (auto s = checkArrived(target, idle_polls, arrived); !s) return s;
     if (arrived) return core::Ok{};
@@ -419,6 +421,23 @@ core::Status MelfaClient::stopAndServoOff() {
   if (!a) return a.error();
   if (!b) return b.error();
   return core::Ok{};
+}
+
+core::Error MelfaClient::cancelledByStop(const std::string& when) {
+  // Only an open connection can carry STOP; without one nothing of ours is running.
+  const bool connected = impl_->socket.is_open();
+  const core::Status s = connected ? stopAndServoOff() : core::Status(core::Ok{});
+  std::string msg = "Move cancelled " + when + " by a stop request: ";
+  if (!connected)
+    msg += "nothing was sent (not connected).";
+  else if (s)
+    msg += "the arm was stopped and its servo turned off.";
+  else
+    msg += "stopping the arm failed: " + s.error().message;
+  return makeError(ErrorCode::Cancelled,
+                   msg +
+                       " Moves stay refused until the stop is cleared (starting a "
+                       "new acquisition does, or Arm::clearStop()).");
 }
 
 core::Status MelfaClient::stop() {

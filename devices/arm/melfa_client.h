@@ -28,7 +28,8 @@ struct MelfaClientOptions {
   std::chrono::milliseconds poll_interval{100};
   int override_percent = 10;  ///< set at connect; must pass the safety limit
   /// Wait for a move with EXEC2 (the controller replies when the move has ended, within
-  /// move_timeout) instead of polling STATE. requestStop() cannot interrupt an EXEC2 wait.
+  /// move_timeout) instead of polling STATE. requestStop() cannot interrupt an EXEC2
+  /// wait; a stop requested before it still cancels the move before it is sent.
   bool exec2_completion = false;
   int hand = 1;  ///< gripper hand number (HNDON<n>/HNDOFF<n>)
   /// Reached-pose tolerance: literals and PPOSF carry two decimals (0.01 mm, 0.01 deg).
@@ -37,10 +38,11 @@ struct MelfaClientOptions {
   SafetyConfig safety = defaultSafetyConfig();
 };
 
-/// Drives a CRnD-700 controller (or melfa-sim). One request in flight at a time; a timeout,
-/// lost connection or malformed reply closes the socket, and the next call reconnects
-/// (open / control on / override / servo on). Read-only queries are retried once after
-/// reconnecting; motion commands are not. Destruction shuts down (servo off, close).
+/// Drives a CRnD-700 controller (or melfa-sim). One request in flight at a time; a timeout
+/// (Timeout), lost connection (Io) or undecodable reply (Protocol) closes the socket, and the
+/// next call reconnects (open / control on / override / servo on). Read-only queries are
+/// retried once after reconnecting; motion commands are not. Destruction shuts down (servo
+/// off, close).
 class MelfaClient final : public Arm {
  public:
   explicit MelfaClient(MelfaClientOptions options);
@@ -58,6 +60,7 @@ class MelfaClient final : public Arm {
   core::Status resetAlarm() override;
   core::Result<ArmStatus> status() override;
   void requestStop() override { stop_requested_ = true; }
+  void clearStop() override { stop_requested_ = false; }
   core::Status shutdown() override;
 
   /// How many times a TCP connection was set up (1 after connect(); more after reconnects).
@@ -92,6 +95,9 @@ class MelfaClient final : public Arm {
   std::string errorText(int number);
   core::Status waitForArrival(const core::Pose& target);
   core::Status stopAndServoOff();
+  /// The Cancelled error of a latched stop request, after stopping the arm and turning its
+  /// servo off when connected; `when` says at which step of moveTo() it was seen.
+  core::Error cancelledByStop(const std::string& when);
 
   MelfaClientOptions opt_;
   std::unique_ptr<Impl> impl_;

@@ -59,8 +59,9 @@ std::string fixed2(double v) {
   return ec == std::errc() ? std::string(buf, end) : std::string("nan");
 }
 
+// A controller answer that breaks the protocol: Protocol, so callers tell it from bad input.
 core::Error bad(std::string_view what, std::string_view answer) {
-  return makeError(ErrorCode::InvalidInput,
+  return makeError(ErrorCode::Protocol,
                    "Malformed controller answer " + quote(answer) + ": " + std::string(what) +
                        ". Check that the controller speaks the R-protocol on this port.");
 }
@@ -209,17 +210,17 @@ core::Result<MelfaRequest> decodeMelfaRequest(std::string_view line) {
 core::Result<MelfaReply> decodeMelfaReply(std::string_view line) {
   line = stripTerminator(line);
   if (line.empty())
-    return makeError(ErrorCode::InvalidInput,
+    return makeError(ErrorCode::Protocol,
                      "Empty reply from the controller (truncated or wrong terminator setting).");
   for (char ch : line) {
     const auto u = static_cast<unsigned char>(ch);
     if ((u < 0x20 && u != 0x0b) || u > 0x7e)
-      return makeError(ErrorCode::InvalidInput, "Reply " + quote(line) +
-                                                    " holds a control or non-ASCII character; the "
-                                                    "connection is not speaking the R-protocol.");
+      return makeError(ErrorCode::Protocol, "Reply " + quote(line) +
+                                                " holds a control or non-ASCII character; the "
+                                                "connection is not speaking the R-protocol.");
   }
   if (line.size() < 3)
-    return makeError(ErrorCode::InvalidInput,
+    return makeError(ErrorCode::Protocol,
                      "Truncated reply " + quote(line) + ": a reply starts with QoK or QeR.");
   auto lower = [](char c) {
     return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -233,11 +234,11 @@ core::Result<MelfaReply> decodeMelfaReply(std::string_view line) {
     return r;
   }
   if (prefix != "qer")
-    return makeError(ErrorCode::InvalidInput,
+    return makeError(ErrorCode::Protocol,
                      "Unknown reply " + quote(line) + ": a reply starts with QoK or QeR.");
   const std::string_view digits = std::string_view(r.answer).substr(0, r.answer.find(';'));
   if (!parseInt(digits, r.error_number) || digits.front() == '+' || r.error_number < 0)
-    return makeError(ErrorCode::InvalidInput,
+    return makeError(ErrorCode::Protocol,
                      "Error reply " + quote(line) + " has no valid error number (truncated?).");
   return r;
 }

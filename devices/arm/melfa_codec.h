@@ -45,7 +45,7 @@ struct MelfaReply {
   std::string answer;          ///< everything after the 3-character prefix
 };
 
-/// Decodes one reply line (a trailing CR/LF is ignored). Fails with InvalidInput for an empty,
+/// Decodes one reply line (a trailing CR/LF is ignored). Fails with Protocol for an empty,
 /// truncated (shorter than 3 characters, or a failure without its error number), unknown-prefix
 /// or control-character-holding reply; the message quotes the (shortened) reply.
 core::Result<MelfaReply> decodeMelfaReply(std::string_view line);
@@ -105,8 +105,8 @@ struct MelfaHandState {
 };
 
 /// Parses a PPOSF answer "X;290.62;Y;...;C;179.93;L1;0.00;;6,0;100;0.00;00000000". X, Y, Z,
-/// A, B, C are required (extra axes such as L1 are skipped). Fails with InvalidInput naming the
-/// missing or bad field.
+/// A, B, C are required (extra axes such as L1 are skipped). Fails with Protocol naming the
+/// missing or bad field; so do all the answer parsers below (the answer came from the controller).
 core::Result<MelfaPositionAnswer> parsePposfAnswer(std::string_view answer);
 /// Parses a JPOSF answer "J1;...;J6;...;****,****;<ovrd>;<speed>;<hex>"; J1..J6 required.
 core::Result<MelfaJointAnswer> parseJposfAnswer(std::string_view answer);

@@ -246,17 +246,30 @@ TEST(AcquisitionSequencer, StalledControllerTimesOutIsRetriedAndTheSessionComple
   EXPECT_TRUE(core::loadSession(r.folder).ok());
 }
 
-TEST(AcquisitionSequencer, GarbageReplyToAMoveIsAClearErrorAndNoSession) {
+TEST(AcquisitionSequencer, GarbageReplyToAMoveIsRetriedOnceAndTheSessionCompletes) {
+  // A garbage reply closes the connection like a timeout does, so it is retried like one.
   MelfaSimFaults f;
   f.garbage_reply_at = kAssignOfFirstMove;
   Station s(f);
   const AcquisitionResult r = s.run();
+  ASSERT_TRUE(r.status.ok()) << r.status.error().message;
+  EXPECT_EQ(r.retries_used, 1);
+  EXPECT_EQ(s.arm->connectionCount(), 2);  // the garbage closed it, the retry reconnected
+  EXPECT_TRUE(core::loadSession(r.folder).ok());
+}
+
+TEST(AcquisitionSequencer, GarbageReplyWithoutRetryIsAProtocolErrorAndNoSession) {
+  MelfaSimFaults f;
+  f.garbage_reply_at = kAssignOfFirstMove;
+  Station s(f, 20, /*retries=*/0);
+  const AcquisitionResult r = s.run();
   ASSERT_FALSE(r.status.ok());
-  // A malformed reply is not retried: the driver cannot tell what the controller did.
-  EXPECT_EQ(r.status.error().code, ErrorCode::InvalidInput);
-  EXPECT_NE(r.status.error().message.find("View 1 of 3"), std::string::npos);
-  EXPECT_NE(r.status.error().message.find("unusable"), std::string::npos)
-      << r.status.error().message;
+  const std::string& msg = r.status.error().message;
+  EXPECT_EQ(r.status.error().code, ErrorCode::Protocol) << msg;
+  EXPECT_NE(msg.find("View 1 of 3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unusable"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("R-protocol port"), std::string::npos) << msg;
+  EXPECT_TRUE(r.folder.empty());
   EXPECT_TRUE(fs::is_empty(s.out.path()));
 }
 
@@ -331,6 +344,64 @@ TEST(AcquisitionSequencer, CancelDuringAMoveStopsTheArmAndKeepsTheViewsSoFar) {
   EXPECT_FALSE(s.server->snapshot().moving);
   expectNoCompleteSession(s);
   EXPECT_EQ(readIncomplete(r.folder)["state"], "cancelled");
+}
+
+/// Calls Arm::requestStop() (not the progress's cancel flag) when the sequence reaches the
+/// given stage, as the GUI's Stop button reaches the driver.
+class StopArmAt final : public core::Progress {
+ public:
+  StopArmAt(Arm& arm, std::string stage) : arm_(arm), stage_(std::move(stage)) {}
+  void report(double, std::string_view stage) override {
+    if (stage == stage_) arm_.requestStop();
+  }
+  bool cancelled() const override { return false; }
+
+ private:
+  Arm& arm_;
+  std::string stage_;
+};
+
+TEST(AcquisitionSequencer, StopDuringACaptureCancelsAtTheNextMove) {
+  // The stop arrives while no move runs; the driver keeps it, so the move to view 2 is
+  // refused instead of the acquisition going on as if nothing was pressed.
+  Station s;
+  StopArmAt progress(*s.arm, "View 1 of 3 (azimuth -35 deg): capturing");
+  const AcquisitionResult r = s.run(progress);
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_EQ(r.status.error().code, ErrorCode::Cancelled) << r.status.error().message;
+  EXPECT_NE(r.status.error().message.find("while moving to View 2 of 3"), std::string::npos)
+      << r.status.error().message;
+  EXPECT_EQ(r.views_recorded, 1);               // the view being captured when Stop came is kept
+  EXPECT_FALSE(s.server->snapshot().servo_on);  // stopped as a stop during a move would be
+  EXPECT_LT((s.server->pose().translation() - s.request.plan.views[0].T_base_flange.translation())
+                    .norm() *
+                1e3,
+            0.1)
+      << "the arm stayed at view 1 (within the 0.1 mm arrival tolerance)";
+  expectNoCompleteSession(s);
+  EXPECT_EQ(readIncomplete(r.folder)["state"], "cancelled");
+}
+
+TEST(AcquisitionSequencer, NewAcquisitionAfterAStoppedOneRuns) {
+  Station s;
+  StopArmAt stop(*s.arm, "View 1 of 3 (azimuth -35 deg): capturing");
+  ASSERT_EQ(s.run(stop).status.error().code, ErrorCode::Cancelled);
+  // The operator brings the servo back and starts again (another id: the first is kept).
+  ASSERT_TRUE(s.arm->resetAlarm().ok());
+  s.request.created_utc = "2026-12-14T10:05:00Z";
+  const AcquisitionResult r = s.run();
+  ASSERT_TRUE(r.status.ok()) << r.status.error().message;
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.views_recorded, 3);
+}
+
+TEST(AcquisitionSequencer, StopRequestedBeforeTheAcquisitionDoesNotCancelIt) {
+  Station s;
+  ASSERT_TRUE(s.arm->connect().ok());
+  s.arm->requestStop();  // e.g. Stop pressed while idle, long before this acquisition
+  const AcquisitionResult r = s.run();
+  ASSERT_TRUE(r.status.ok()) << r.status.error().message;
+  EXPECT_EQ(r.views_recorded, 3);
 }
 
 TEST(AcquisitionSequencer, CancelBeforeTheFirstViewMovesNothing) {

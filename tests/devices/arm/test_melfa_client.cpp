@@ -244,18 +244,42 @@ TEST(MelfaClient, DroppedConnectionBeforeAMotionCommandIsAnErrorThenRecovers) {
   expectAt(sim.server, targetA());
 }
 
-TEST(MelfaClient, GarbageReplyToAMotionCommandIsAnErrorThenRecovers) {
+/// What a caller must see for a garbage reply: its own code and a message saying what to check.
+void expectGarbageReplyError(const core::Error& e, const std::string& command, std::uint16_t port) {
+  EXPECT_EQ(e.code, ErrorCode::Protocol) << e.message;
+  EXPECT_NE(e.message.find("\"" + command), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("unusable"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("protocol settings"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("port " + std::to_string(port) + " is its R-protocol port"),
+            std::string::npos)
+      << e.message;
+}
+
+TEST(MelfaClient, GarbageReplyToAMotionCommandIsAProtocolErrorThenRecovers) {
   MelfaSimFaults f;
   f.garbage_reply_at = kMovOfFirstMove;
   Loopback sim(f);
   MelfaClient arm(clientOptions(sim.server.port()));
   auto m = arm.moveTo(targetA());
   ASSERT_FALSE(m.ok());
-  EXPECT_EQ(m.error().code, ErrorCode::InvalidInput);
-  EXPECT_NE(m.error().message.find("unusable"), std::string::npos) << m.error().message;
+  expectGarbageReplyError(m.error(), "EXECMOV", sim.server.port());
+  EXPECT_FALSE(sim.server.snapshot().moving) << "the garbled MOV was not executed";
   auto again = arm.moveTo(targetA());
   ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(arm.connectionCount(), 2) << "the garbage closed the connection";
   expectAt(sim.server, targetA());
+}
+
+TEST(MelfaClient, GarbageReplyAtConnectIsAProtocolError) {
+  // A service that is not the R-protocol answers the very first command (OPEN) with garbage.
+  MelfaSimFaults f;
+  f.garbage_reply_at = 1;
+  Loopback sim(f);
+  MelfaClient arm(clientOptions(sim.server.port()));
+  auto c = arm.connect();
+  ASSERT_FALSE(c.ok());
+  expectGarbageReplyError(c.error(), "OPEN=", sim.server.port());
+  EXPECT_TRUE(arm.connect().ok()) << "a one-off garbage reply leaves the next connect working";
 }
 
 TEST(MelfaClient, GarbageReplyToAQueryIsRetried) {
@@ -337,6 +361,73 @@ TEST(MelfaClient, RequestStopFromAnotherThreadCancelsTheMove) {
       << "stopped short of the target";
 }
 
+TEST(MelfaClient, StopRequestedBetweenMovesCancelsTheNextMoveUntilCleared) {
+  Loopback sim;
+  MelfaClient arm(clientOptions(sim.server.port()));
+  ASSERT_TRUE(arm.moveTo(targetA()).ok());
+  arm.requestStop();  // no move runs: e.g. the Stop button during a capture
+  const int commands_before = sim.server.snapshot().commands;
+  auto m = arm.moveTo(targetB());
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().code, ErrorCode::Cancelled) << m.error().message;
+  EXPECT_NE(m.error().message.find("clearStop"), std::string::npos) << m.error().message;
+  // Only STOP and SRVOFF went out (as a stop during a move sends): no target, no MOV.
+  EXPECT_EQ(sim.server.snapshot().commands, commands_before + 2);
+  EXPECT_FALSE(sim.server.snapshot().servo_on);
+  expectAt(sim.server, targetA());  // it did not move towards B
+  // The stop latches: a second move is refused too, as nothing cleared it.
+  auto second = arm.moveTo(targetB());
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.error().code, ErrorCode::Cancelled);
+  expectAt(sim.server, targetA());
+
+  arm.clearStop();
+  ASSERT_TRUE(arm.resetAlarm().ok());  // the stop turned the servo off; bring it back
+  auto again = arm.moveTo(targetB());
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  expectAt(sim.server, targetB());
+}
+
+TEST(MelfaClient, StopRequestedBeforeConnectingSendsNothing) {
+  Loopback sim;
+  MelfaClient arm(clientOptions(sim.server.port()));
+  arm.requestStop();
+  auto m = arm.moveTo(targetA());
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().code, ErrorCode::Cancelled);
+  EXPECT_NE(m.error().message.find("not connected"), std::string::npos) << m.error().message;
+  EXPECT_EQ(sim.server.snapshot().commands, 0);
+  arm.clearStop();
+  auto again = arm.moveTo(targetA());
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  expectAt(sim.server, targetA());
+}
+
+TEST(MelfaClient, StopDuringAMoveAlsoLatches) {
+  // A stop during a move cancels it, and the next move too, until cleared (the same contract
+  // as a stop between moves).
+  Loopback sim({}, 1.0);  // real time: the J1 swing takes seconds at 10 %
+  MelfaClient arm(clientOptions(sim.server.port()));
+  ASSERT_TRUE(arm.connect().ok());
+  const core::Pose far = forwardKinematics(
+      {-60 * kRadPerDeg, 10 * kRadPerDeg, 80 * kRadPerDeg, 0, 70 * kRadPerDeg, 0});
+  std::thread stopper([&] {
+    for (int i = 0; i < 500 && !sim.server.snapshot().moving; ++i)
+      std::this_thread::sleep_for(milliseconds(10));
+    arm.requestStop();
+  });
+  auto m = arm.moveTo(far);
+  stopper.join();
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().code, ErrorCode::Cancelled);
+  const core::Pose stopped_at = sim.server.pose();
+  auto next = arm.moveTo(targetA());
+  ASSERT_FALSE(next.ok());
+  EXPECT_EQ(next.error().code, ErrorCode::Cancelled);
+  EXPECT_LT((sim.server.pose().translation() - stopped_at.translation()).norm() * 1e3, 0.01)
+      << "the refused move did not move the arm";
+}
+
 // Sends one raw request on a separate connection, as a second client (or pendant) would.
 std::string sendRaw(std::uint16_t port, const std::string& request) {
   namespace asio = boost::asio;
@@ -404,7 +495,7 @@ TEST(MelfaClient, RandomFaultsGiveOnlyClearErrorsAndTheArmRecovers) {
       continue;
     }
     const ErrorCode c = m.error().code;
-    EXPECT_TRUE(c == ErrorCode::Timeout || c == ErrorCode::Io || c == ErrorCode::InvalidInput ||
+    EXPECT_TRUE(c == ErrorCode::Timeout || c == ErrorCode::Io || c == ErrorCode::Protocol ||
                 c == ErrorCode::Device)
         << m.error().message;
     EXPECT_FALSE(m.error().message.empty());

@@ -78,6 +78,8 @@ TEST(MelfaReplyDecode, MalformedAndTruncatedAreErrors) {
     auto r = decodeMelfaReply(c);
     EXPECT_FALSE(r.ok()) << '"' << c << '"';
     if (!r.ok()) {
+      // Protocol, not InvalidInput: the controller sent it, so the caller can tell it apart.
+      EXPECT_EQ(r.error().code, core::ErrorCode::Protocol) << '"' << c << '"';
       EXPECT_FALSE(r.error().message.empty());
     }
   }
@@ -111,7 +113,11 @@ TEST(MelfaPposf, MalformedAndTruncated) {
       "X;1;Y;2;Z;3;A;4;B;5;C;6;;6,0;abc;0.00;0",
       "X;1;Y;2;Z;3;A;4;B;5;C",  // value missing
   };
-  for (const char* c : cases) EXPECT_FALSE(parsePposfAnswer(c).ok()) << c;
+  for (const char* c : cases) {
+    auto r = parsePposfAnswer(c);
+    ASSERT_FALSE(r.ok()) << c;
+    EXPECT_EQ(r.error().code, core::ErrorCode::Protocol) << c;
+  }
 }
 
 TEST(MelfaJposf, PalatisShape) {
