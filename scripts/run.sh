@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
-# The main job, all simulated: install what is missing, build, start the simulated RV-3SD
-# controller (melfa-sim), scan three simulated plants through it (the arm moves to each
-# planned view over the controller's TCP protocol, the virtual SR4000 renders from the pose
-# the arm reached), process them and open the GUI on them. Without a display it prints where
-# the sessions went.
+# The main job, all simulated: install what is missing, build, and
+# - with a display: open the workstation in simulation mode (the simulated RV-3SD controller
+#   on a free loopback port, the demo queue of three plants, connected): press Scan plant;
+# - without one: start melfa-sim, scan three simulated plants through it with phenoarm-cli (the
+#   arm moves to each planned view over the controller's TCP protocol, the virtual SR4000
+#   renders from the pose the arm reached), process them and print where the sessions went.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
+
+if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+  exec build/bin/phenoarm --simulate "$@"
+fi
 
 out="${PHENOARM_DEMO_DIR:-${XDG_DATA_HOME:-$HOME/.local/share}/phenoarm/demo-sessions}"
 mkdir -p "$out"
@@ -33,9 +38,4 @@ done
 build/bin/phenoarm-cli process "${sessions[@]}"
 echo "Scanned sessions:"
 printf '  %s\n' "${sessions[@]}"
-
-if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
-  build/bin/phenoarm "${sessions[@]}"
-else
-  echo "No display found (DISPLAY is unset): open them later with build/bin/phenoarm SESSION_DIR"
-fi
+echo "No display found (DISPLAY is unset): open them later with build/bin/phenoarm SESSION_DIR"

@@ -24,10 +24,13 @@
 #include <vtkRenderer.h>
 
 #include "core/session.h"
+#include "ui/plant_queue_panel.h"
 #include "ui/results_scene.h"
+#include "ui/scan_workflow.h"
 #include "ui/session_processor.h"
 #include "ui/session_results.h"
 #include "ui/session_scene.h"
+#include "ui/station_controller.h"
 #include "ui/trait_panel.h"
 #include "ui/vtk_view.h"
 
@@ -52,11 +55,14 @@ int indexOf(ColourMode mode) {
 
 constexpr int kProgressSteps = 1000;
 // Wide enough for the leaf table's seven columns at their content width.
-constexpr int kTraitDockWidthPx = 600;
+constexpr int kTraitDockWidthPx = 560;
 
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), processor_(std::make_unique<SessionProcessor>()) {
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent),
+      processor_(std::make_unique<SessionProcessor>()),
+      station_(std::make_unique<StationController>()) {
   setWindowTitle(QStringLiteral("phenoarm"));
   view_ = new VtkView(this);
   setCentralWidget(view_);
@@ -78,21 +84,25 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), processor_(std::m
     if (item) openSession(item->data(Qt::UserRole).toString());
   });
   buildTraitDock();
+  buildStationDock();
+  buildLogDock();
 
-  connect(processor_.get(), &SessionProcessor::progressed, this, &MainWindow::onProcessingProgress);
   connect(processor_.get(), &SessionProcessor::succeeded, this,
           [this](const QString& dir) { onProcessingEnded(dir, QString()); });
   connect(processor_.get(), &SessionProcessor::failed, this, &MainWindow::onProcessingEnded);
 
   buildMenusAndToolbar();
+  wireStation();
   syncColourControls();
   syncProcessAction();
-  resize(1280, 800);
+  resize(1440, 900);
   resizeDocks({traits_dock_}, {kTraitDockWidthPx}, Qt::Horizontal);
 }
 
 MainWindow::~MainWindow() {
-  // Stop the worker first: its last signals must not reach a half-destroyed window.
+  // Stop the workers first: their last signals must not reach a half-destroyed window.
+  workflow_.reset();
+  station_.reset();
   processor_.reset();
   // The view's GL context must be current while the actors free their buffers.
   if (scene_) {
@@ -116,6 +126,13 @@ void MainWindow::buildMenusAndToolbar() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   QAction* open = file->addAction(tr("&Open session..."), this, &MainWindow::chooseSession);
   open->setShortcut(QKeySequence::Open);
+  file->addAction(tr("Open &folder of sessions..."), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open a folder of sessions"));
+    if (!dir.isEmpty()) openSessionFolder(dir);
+  });
+  QAction* export_traits = file->addAction(tr("&Export traits..."), this, &MainWindow::exportTraits);
+  export_traits->setObjectName(QStringLiteral("export_traits"));
+  export_traits->setStatusTip(tr("Write the trait table of a batch, plant or date range to CSV."));
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -137,6 +154,8 @@ void MainWindow::buildMenusAndToolbar() {
   reset->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
   view_menu->addAction(sessions_dock_->toggleViewAction());
   view_menu->addAction(traits_dock_->toggleViewAction());
+  view_menu->addAction(station_dock_->toggleViewAction());
+  view_menu->addAction(log_dock_->toggleViewAction());
 
   QMenu* process_menu = menuBar()->addMenu(tr("&Process"));
   process_action_ = process_menu->addAction(tr("&Process 3D data"), this, &MainWindow::processSession);
@@ -144,6 +163,7 @@ void MainWindow::buildMenusAndToolbar() {
   process_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_P));
   process_action_->setStatusTip(
       tr("Segment the session's merged cloud and measure its traits; rewrites results/ (raw data is kept)."));
+  buildStationActions(process_menu);
 
   QToolBar* bar = addToolBar(tr("View"));
   bar->setObjectName(QStringLiteral("view_toolbar"));
@@ -151,12 +171,25 @@ void MainWindow::buildMenusAndToolbar() {
   bar->addWidget(colour_combo_);
   bar->addAction(reset);
   bar->addSeparator();
+  bar->addAction(scan_action_);
+  bar->addAction(acquire_action_);
   bar->addAction(process_action_);
+  bar->addAction(compute_action_);
+  bar->addSeparator();
+  bar->addAction(stop_action_);
+  // Stop must be found at a glance.
+  bar->widgetForAction(stop_action_)->setStyleSheet(
+      QStringLiteral("QToolButton { background: #c62828; color: white; font-weight: bold; "
+                     "padding: 2px 10px; border-radius: 3px; }"));
 }
 
 void MainWindow::chooseSession() {
   const QString dir = QFileDialog::getExistingDirectory(this, tr("Open session folder"));
   if (dir.isEmpty() || !openSession(dir)) return;
+  addToSessionList(dir);
+}
+
+void MainWindow::addToSessionList(const QString& dir) {
   for (int row = 0; row < sessions_list_->count(); ++row) {
     if (sessions_list_->item(row)->data(Qt::UserRole).toString() == dir) return;
   }
@@ -278,20 +311,13 @@ bool MainWindow::processing() const {
 }
 
 void MainWindow::processSession() {
-  if (session_dir_.isEmpty() || !processor_->start(session_dir_)) return;
-  progress_bar_->setValue(0);
-  progress_bar_->show();
+  // Through the workflow, so the parameters are recorded once the pipeline has run.
+  if (session_dir_.isEmpty() || !workflow_->processSession(session_dir_)) return;
   statusBar()->showMessage(tr("Processing %1...").arg(session_dir_));
   syncProcessAction();
 }
 
-void MainWindow::onProcessingProgress(const QString& dir, double fraction, const QString& stage) {
-  progress_bar_->setValue(static_cast<int>(fraction * kProgressSteps));
-  statusBar()->showMessage(tr("Processing %1: %2").arg(QFileInfo(dir).fileName(), stage));
-}
-
 void MainWindow::onProcessingEnded(const QString& dir, const QString& error) {
-  progress_bar_->hide();
   syncProcessAction();
   if (!error.isEmpty()) {
     showError(tr("Processing %1 failed: %2").arg(dir, error));
@@ -330,6 +356,12 @@ QString MainWindow::summary() const {
       .arg(QLocale().toString(static_cast<qulonglong>(scene_->pointCount())));
 }
 
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (!shown_) resetView();
+  shown_ = true;
+}
+
 void MainWindow::resetView() {
   if (scene_) {
     scene_->aimCamera(view_->renderer(), static_cast<double>(view_->width()) / std::max(1, view_->height()));
@@ -362,12 +394,13 @@ void MainWindow::syncColourControls() {
 }
 
 void MainWindow::syncProcessAction() {
-  process_action_->setEnabled(!session_dir_.isEmpty() && !processor_->busy());
+  syncStationActions();
 }
 
 void MainWindow::showError(const QString& message) {
   last_error_ = message;
   statusBar()->showMessage(message);
+  appendLog(message);
   qWarning("%s", qPrintable(message));
 }
 

@@ -15,20 +15,29 @@ class QComboBox;
 class QDockWidget;
 class QLabel;
 class QListWidget;
+class QMenu;
+class QPlainTextEdit;
 class QProgressBar;
+class QToolButton;
 
 namespace phenoarm::ui {
 
+class ConnectionPanel;
+class PlantQueuePanel;
+class ScanWorkflow;
 class SessionProcessor;
 class SessionScene;
+class StationController;
 class TraitPanel;
 class VtkView;
 
 /// The workstation's main window: a 3D view of one session, a colour-mode switch, a trait
-/// table beside the view, a list of sessions to switch between, and the "Process 3D data"
-/// action that runs the pipeline on a worker thread. It only assembles and wires: loading
-/// and processing are core's, drawing is SessionScene's, the table is TraitPanel's. GUI
-/// thread only.
+/// table beside the view, a list of sessions to switch between, the station dock (connection
+/// panel, plant queue, the thesis's "Acquire 3D data", "Process 3D data", "Compute
+/// parameters" and "Scan plant"), Stop, and a log. It only assembles and wires: loading and
+/// processing are core's, the devices run on StationController's thread, the pipeline on
+/// SessionProcessor's, the workflow is ScanWorkflow's, drawing is SessionScene's, the table
+/// is TraitPanel's. GUI thread only.
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
@@ -44,6 +53,14 @@ class MainWindow : public QMainWindow {
   /// unreadable (e.g. a corrupt results/traits.json), the raw views are shown, the result is
   /// true, and the error is reported the same way. No dialog is shown.
   bool openSession(const QString& dir);
+
+  /// Lists the sessions in `folder` (its subfolders with a session.json, by name) in the
+  /// Sessions dock and opens the first. False, with the reason in the log, when there is none.
+  bool openSessionFolder(const QString& folder);
+  /// The sessions listed in the Sessions dock.
+  QStringList sessionList() const;
+  /// "Reprocess listed sessions": the pipeline and the parameters for each listed session.
+  QAction* reprocessAllAction() const { return reprocess_all_action_; }
 
   /// Lists `dirs` in the Sessions dock with the first selected, without opening it; choosing
   /// another entry opens that one. Paths are not checked here.
@@ -73,6 +90,23 @@ class MainWindow : public QMainWindow {
   TraitPanel* traitPanel() const { return trait_panel_; }
   /// The "Process 3D data" action (toolbar and Process menu).
   QAction* processAction() const { return process_action_; }
+  /// "Scan plant", "Acquire 3D data", "Compute parameters", Stop and Cancel.
+  QAction* scanAction() const { return scan_action_; }
+  QAction* acquireAction() const { return acquire_action_; }
+  QAction* computeAction() const { return compute_action_; }
+  QAction* stopAction() const { return stop_action_; }
+  QAction* cancelAction() const { return cancel_action_; }
+  ConnectionPanel* connectionPanel() const { return connection_panel_; }
+  PlantQueuePanel* queuePanel() const { return queue_panel_; }
+  ScanWorkflow* workflow() const { return workflow_.get(); }
+  /// The log panel's text.
+  QString logText() const;
+  /// Where scans are written, and the trait database (defaults: beside
+  /// core::defaultTraitDatabasePath(), sessions/ and traits.sqlite).
+  void setSessionsRoot(const QString& dir);
+  void setDatabasePath(const QString& path);
+  /// Wait at each view before capturing, milliseconds (default 200).
+  void setSettleMs(int ms);
   /// The scene shown, or nullptr before a session was opened.
   const SessionScene* scene() const { return scene_.get(); }
 
@@ -91,14 +125,32 @@ class MainWindow : public QMainWindow {
   /// Runs the pipeline on the session shown, on the worker thread; when it ends the results
   /// are reloaded into the view and the table. Does nothing while a run is busy.
   void processSession();
+  /// Records the shown session's traits in the trait database and shows them.
+  void computeParameters();
+  /// Stops the arm (servo off) and cancels what runs.
+  void stopStation();
+  /// Opens the trait export dialog on the trait database.
+  void exportTraits();
+
+ protected:
+  /// Fits the scene once the window has its size: a session opened before show() was fitted
+  /// to the view's provisional shape.
+  void showEvent(QShowEvent* event) override;
 
  private:
+  void buildStationDock();
+  void buildStationActions(QMenu* menu);
+  void buildLogDock();
+  void wireStation();
+  void syncStationActions();
+  void addToSessionList(const QString& dir);
+  void appendLog(const QString& line);
+  void onWorkflowFinished(const QString& error);
   void buildMenusAndToolbar();
   void buildTraitDock();
   void syncColourControls();
   void syncProcessAction();
   QString loadResults();
-  void onProcessingProgress(const QString& dir, double fraction, const QString& stage);
   void onProcessingEnded(const QString& dir, const QString& error);
   void highlightLeaf(int leaf_index);
   void showError(const QString& message);
@@ -113,13 +165,28 @@ class MainWindow : public QMainWindow {
   QListWidget* sessions_list_ = nullptr;
   QDockWidget* traits_dock_ = nullptr;
   TraitPanel* trait_panel_ = nullptr;
+  QAction* scan_action_ = nullptr;
+  QAction* acquire_action_ = nullptr;
+  QAction* compute_action_ = nullptr;
+  QAction* stop_action_ = nullptr;
+  QAction* cancel_action_ = nullptr;
+  QAction* reprocess_all_action_ = nullptr;
+  QToolButton* cancel_button_ = nullptr;
+  ConnectionPanel* connection_panel_ = nullptr;
+  PlantQueuePanel* queue_panel_ = nullptr;
+  QDockWidget* station_dock_ = nullptr;
+  QDockWidget* log_dock_ = nullptr;
+  QPlainTextEdit* log_ = nullptr;
   std::unique_ptr<SessionProcessor> processor_;
+  std::unique_ptr<StationController> station_;
+  std::unique_ptr<ScanWorkflow> workflow_;
   std::unique_ptr<SessionScene> scene_;
   ColourMode mode_ = ColourMode::Height;  ///< the most legible first view of a raw scan
   QString session_dir_;
   QString plant_id_;
   QString segmented_note_;  ///< why Segmented is unavailable
   QString last_error_;
+  bool shown_ = false;
 };
 
 }  // namespace phenoarm::ui

@@ -3,14 +3,21 @@
 // when there are several, lists them in the Sessions dock; a processed session opens on its
 // segmentation and trait table.
 #include <cstdio>
+#include <memory>
 
+#include <QAction>
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QPixmap>
 #include <QStringList>
 #include <QTimer>
 
+#include "ui/connection_panel.h"
 #include "ui/main_window.h"
+#include "ui/plant_queue_model.h"
+#include "ui/plant_queue_panel.h"
+#include "ui/scan_workflow.h"
+#include "ui/simulation_mode.h"
 #include "ui/trait_panel.h"
 #include "ui/vtk_view.h"
 
@@ -63,11 +70,32 @@ int main(int argc, char** argv) {
       QStringLiteral("Select leaf N in the trait table, highlighting it in the 3D view."),
       QStringLiteral("N"));
   parser.addOption(leaf);
+  const QCommandLineOption simulate(
+      QStringLiteral("simulate"),
+      QStringLiteral("No hardware: start the controller simulator (as melfa-sim) on a free "
+                     "loopback port, load the demo plant queue and connect."));
+  parser.addOption(simulate);
+  const QCommandLineOption scan_all(
+      QStringLiteral("scan-all"),
+      QStringLiteral("Once connected, scan every plant of the queue (with --screenshot: then "
+                     "save the window and exit)."));
+  parser.addOption(scan_all);
   parser.process(app);
   const QStringList sessions = parser.positionalArguments();
 
+  // Declared before the window so that it outlives it: the window's arm turns the servo off
+  // in the simulator as it closes.
+  std::unique_ptr<phenoarm::ui::SimulationMode> simulation;
   phenoarm::ui::MainWindow window;
   window.show();
+  if (parser.isSet(simulate)) {
+    auto started = phenoarm::ui::SimulationMode::start(window);
+    if (!started) {
+      std::fprintf(stderr, "phenoarm: cannot start the simulation: %s\n", started.error().message.c_str());
+      return 1;
+    }
+    simulation = std::move(*started);
+  }
   if (!sessions.isEmpty()) {
     // One session needs no list to switch between; the dock stays in the View menu.
     if (sessions.size() > 1) window.setSessionList(sessions);
@@ -100,20 +128,33 @@ int main(int argc, char** argv) {
     }
     window.traitPanel()->selectLeaf(index);
   }
-  if (parser.isSet(screenshot)) {
-    const QString path = parser.value(screenshot);
-    // Grab outside paintGL, once the first frame is on screen.
-    QObject::connect(
-        window.view(), &phenoarm::ui::VtkView::frameRendered, &app,
-        [&window, path] {
-          QTimer::singleShot(100, &window, [&window, path] {
-            const bool saved = window.grab().save(path, "PNG");
-            if (!saved)
-              std::fprintf(stderr, "phenoarm: cannot write the screenshot %s\n", qPrintable(path));
-            QApplication::exit(saved ? 0 : 1);
-          });
-        },
-        Qt::SingleShotConnection);
+  const QString shot_path = parser.value(screenshot);
+  // Grab outside paintGL, a moment after a frame is on screen.
+  auto shoot = [&window, shot_path] {
+    QTimer::singleShot(300, &window, [&window, shot_path] {
+      const bool saved = window.grab().save(shot_path, "PNG");
+      if (!saved) std::fprintf(stderr, "phenoarm: cannot write the screenshot %s\n", qPrintable(shot_path));
+      QApplication::exit(saved ? 0 : 1);
+    });
+  };
+  if (parser.isSet(scan_all)) {
+    // Scan plant for each queued plant in turn; a failed scan is in the queue and the log.
+    QObject::connect(window.connectionPanel(), &phenoarm::ui::ConnectionPanel::readinessChanged, &window,
+                     [&window](bool ready) {
+                       if (ready) window.scanAction()->trigger();
+                     },
+                     Qt::SingleShotConnection);
+    QObject::connect(window.workflow(), &phenoarm::ui::ScanWorkflow::finished, &window,
+                     [&window, shoot, shot = !shot_path.isEmpty()] {
+                       if (window.queuePanel()->model()->next()) {
+                         window.scanAction()->trigger();
+                       } else if (shot) {
+                         shoot();
+                       }
+                     });
+  } else if (!shot_path.isEmpty()) {
+    QObject::connect(window.view(), &phenoarm::ui::VtkView::frameRendered, &app, shoot,
+                     Qt::SingleShotConnection);
   }
   return QApplication::exec();
 }

@@ -13,6 +13,8 @@
 #include <QColor>
 #include <QImage>
 
+#include <cstdlib>
+
 #include <unistd.h>
 
 #include "core/pcd_io.h"
@@ -30,10 +32,14 @@ inline bool haveDisplay() {
   return !qEnvironmentVariableIsEmpty("DISPLAY");
 }
 
-/// The process's QApplication, created on first use with the view's surface format.
+/// The process's QApplication, created on first use with the view's surface format, and
+/// XDG_DATA_HOME pointed at a temporary folder (removed at exit).
 /// Created lazily so that test discovery (--gtest_list_tests) needs no display.
 inline QApplication& guiApp() {
   if (!QApplication::instance()) {
+    // The window keeps its trait database and scans in the user's data folder: a temporary one.
+    static phenoarm::testing::TempDir data_home{"xdg_data"};
+    ::setenv("XDG_DATA_HOME", data_home.path().c_str(), 1);
     VtkView::setDefaultSurfaceFormat();
     static int argc = 1;
     static char name[] = "test_ui";

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+
+#include <QObject>
+#include <QString>
+
+namespace phenoarm::devices {
+class MelfaClient;
+}
+
+namespace phenoarm::ui {
+
+/// One plant to scan on the simulated station.
+struct ScanRequest {
+  QString plant_id;  ///< names the session; letters, digits, '.', '_', '-'
+  QString batch;
+  QString treatment;
+  QString out_root;        ///< the folder the session goes into
+  std::uint64_t seed = 1;  ///< the simulated plant (its growth stage follows from it)
+  int settle_ms = 200;     ///< wait at each view before capturing
+};
+
+/// The station's devices on their own thread (architecture rule 3: drivers are synchronous,
+/// the application owns the threads): the arm through MelfaClient (the controller or
+/// melfa-sim), the simulated SR4000 rendering the queue's plant from the pose the arm reports,
+/// and the acquisition sequencer. Slots run on the worker's thread (StationController queues
+/// them); requestStop() alone may be called from any thread. Signals are queued to the GUI.
+class StationWorker : public QObject {
+  Q_OBJECT
+
+ public:
+  StationWorker();
+  ~StationWorker() override;
+
+  /// Connects to the controller at host:port and turns the servo on; emits armConnected()
+  /// or armFailed(). A connected arm is shut down first.
+  void connectArm(const QString& host, quint16 port);
+  /// Servo off, release and close; emits armDisconnected().
+  void disconnectArm();
+  /// Moves the arm through the default three views around the plant of `request`, records
+  /// a session and emits scanFinished(). A stop or cancel during the scan keeps the views
+  /// recorded so far in `<id>.partial` (never a session.json), as the sequencer does.
+  void scan(const ScanRequest& request);
+  /// Stops motion and turns the servo off while no scan runs (during a scan use
+  /// requestStop()).
+  void stopArm();
+
+  /// Any thread: makes a running scan stop the arm (servo off) and end Cancelled; a scan
+  /// queued but not yet started ends Cancelled before moving.
+  void requestStop();
+  /// Any thread: forgets an earlier requestStop(), before queuing the next scan.
+  void clearStop() { stop_ = false; }
+
+ signals:
+  /// The arm is connected, servo on; `robot` is the controller's robot type.
+  void armConnected(const QString& robot);
+  /// Connecting, or the arm during a scan, failed with `message` (says what to do).
+  void armFailed(const QString& message);
+  void armDisconnected();
+  /// The arm stopped and its servo is off after stopArm() (`error` empty) or failed to.
+  void armStopped(const QString& error);
+  /// A line for the log panel (device replies, warnings).
+  void logged(const QString& line);
+  /// `fraction` (0..1) of the scan of `plant_id` is done, now in `stage`.
+  void progressed(const QString& plant_id, double fraction, const QString& stage);
+  /// The scan of `plant_id` ended: `session_dir` is the complete session, or empty when
+  /// `error` says why not (and where the partial views were kept).
+  void scanFinished(const QString& plant_id, const QString& session_dir, const QString& error);
+
+ private:
+  std::mutex arm_mutex_;  ///< guards arm_ against requestStop() from the GUI thread
+  std::unique_ptr<devices::MelfaClient> arm_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace phenoarm::ui
