@@ -134,6 +134,10 @@ void MainWindow::buildMenusAndToolbar() {
   export_traits->setObjectName(QStringLiteral("export_traits"));
   export_traits->setStatusTip(tr("Write the trait table of a batch, plant or date range to CSV."));
   file->addSeparator();
+  QAction* settings = file->addAction(tr("&Settings..."), this, &MainWindow::editSettings);
+  settings->setObjectName(QStringLiteral("settings"));
+  settings->setShortcut(QKeySequence::Preferences);
+  file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 

@@ -8,6 +8,7 @@
 #include <QStringList>
 
 #include "ui/point_colours.h"
+#include "ui/station_settings.h"
 
 class QAction;
 class QActionGroup;
@@ -107,6 +108,16 @@ class MainWindow : public QMainWindow {
   void setDatabasePath(const QString& path);
   /// Wait at each view before capturing, milliseconds (default 200).
   void setSettleMs(int ms);
+  /// Puts `settings` in force: controller address (for the next Connect), speed override,
+  /// sessions folder, trait database, calibration, view plan, ToF source and pipeline
+  /// parameters. A calibration file that cannot be read is reported and the thesis's
+  /// mounting stays; false then.
+  bool applySettings(const StationSettings& settings);
+  /// Shows `message` in the status bar and the log (e.g. a setting that fell back to its
+  /// default).
+  void showWarning(const QString& message) { showError(message); }
+  /// The settings in force.
+  const StationSettings& settings() const { return settings_; }
   /// The scene shown, or nullptr before a session was opened.
   const SessionScene* scene() const { return scene_.get(); }
 
@@ -131,6 +142,9 @@ class MainWindow : public QMainWindow {
   void stopStation();
   /// Opens the trait export dialog on the trait database.
   void exportTraits();
+  /// Opens the settings dialog; on OK saves (QSettings), applies and, when asked,
+  /// reprocesses the session shown with the new pipeline parameters.
+  void editSettings();
 
  protected:
   /// Fits the scene once the window has its size: a session opened before show() was fitted
@@ -187,6 +201,7 @@ class MainWindow : public QMainWindow {
   QString segmented_note_;  ///< why Segmented is unavailable
   QString last_error_;
   bool shown_ = false;
+  StationSettings settings_;
 };
 
 }  // namespace phenoarm::ui

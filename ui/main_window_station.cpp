@@ -10,10 +10,12 @@
 #include <QMenu>
 #include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QSettings>
 #include <QStatusBar>
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include "calibration/calibration_store.h"
 #include "core/trait_store.h"
 #include "ui/connection_panel.h"
 #include "ui/main_window.h"
@@ -22,6 +24,7 @@
 #include "ui/scan_workflow.h"
 #include "ui/session_processor.h"
 #include "ui/station_controller.h"
+#include "ui/settings_dialog.h"
 #include "ui/trait_export_dialog.h"
 #include "ui/trait_panel.h"
 
@@ -51,13 +54,7 @@ void MainWindow::buildStationDock() {
   splitDockWidget(station_dock_, sessions_dock_, Qt::Vertical);  // the day's sessions below
 
   workflow_ = std::make_unique<ScanWorkflow>(*station_, *processor_, *queue_panel_->model());
-  auto database = core::defaultTraitDatabasePath();
-  if (database) {
-    setDatabasePath(QString::fromStdString(database->string()));
-    setSessionsRoot(QString::fromStdString((database->parent_path() / "sessions").string()));
-  } else {
-    setSessionsRoot(QDir::home().filePath(QStringLiteral("phenoarm-sessions")));
-  }
+  applySettings(StationSettings{});
 }
 
 void MainWindow::buildLogDock() {
@@ -116,7 +113,7 @@ void MainWindow::wireStation() {
           [this](const QString& host, quint16 port) {
             for (Device d : {Device::Arm, Device::Tof, Device::Dslr})
               connection_panel_->setDeviceState(d, DeviceState::Connecting);
-            station_->connectArm(host, port);
+            station_->connectArm(host, port, settings_.speed_override_percent);
           });
   connect(connection_panel_, &ConnectionPanel::disconnectRequested, this,
           [this] { station_->disconnectArm(); });
@@ -124,9 +121,14 @@ void MainWindow::wireStation() {
   connect(queue_panel_, &PlantQueuePanel::currentPlantChanged, this, [this] { syncStationActions(); });
   connect(worker, &StationWorker::armConnected, this, [this](const QString& robot) {
     connection_panel_->setDeviceState(Device::Arm, DeviceState::Ready, robot);
-    // The simulated cameras need no link of their own: they are ready with the arm.
-    connection_panel_->setDeviceState(Device::Tof, DeviceState::Ready, tr("simulated SR4000"));
-    connection_panel_->setDeviceState(Device::Dslr, DeviceState::Ready, tr("simulated EOS 6D"));
+    // The simulated and replayed cameras need no link of their own: ready with the arm.
+    connection_panel_->setDeviceState(Device::Tof, DeviceState::Ready,
+                                      settings_.tof_backend == kBackendReplay
+                                          ? tr("replay of %1").arg(settings_.tof_replay_session)
+                                          : tr("simulated SR4000"));
+    // Leaf imaging is not part of Scan plant yet, so the DSLR is only named.
+    connection_panel_->setDeviceState(Device::Dslr, DeviceState::Ready,
+                                      tr("%1 (not used by Scan plant yet)").arg(settings_.dslr_backend));
   });
   connect(worker, &StationWorker::armFailed, this, [this](const QString& message) {
     connection_panel_->setDeviceState(Device::Arm, DeviceState::Error, message);
@@ -179,6 +181,44 @@ void MainWindow::computeParameters() {
 void MainWindow::exportTraits() {
   TraitExportDialog dialog(workflow_->databasePath(), this);
   if (dialog.exec() == QDialog::Accepted) statusBar()->showMessage(dialog.outcome());
+}
+
+bool MainWindow::applySettings(const StationSettings& settings) {
+  settings_ = settings;
+  if (!connection_panel_->isConnected()) {
+    connection_panel_->setHost(settings.arm_host);
+    connection_panel_->setPort(static_cast<quint16>(settings.arm_port));
+  }
+  setSessionsRoot(effectiveSessionsFolder(settings));
+  setDatabasePath(effectiveTraitDatabase(settings));
+  ScanRequest scan;
+  scan.arc = viewArc(settings);
+  scan.settle_ms = settings.settle_ms;
+  if (settings.tof_backend == kBackendReplay) scan.tof_replay_session = settings.tof_replay_session;
+  bool ok = true;
+  if (!settings.calibration_file.trimmed().isEmpty()) {
+    auto calibration = calibrationInForce(settings);
+    if (calibration) {
+      scan.calibration = calib::toSessionCalibration(*calibration, settings.calibration_file.toStdString());
+    } else {
+      showError(tr("The calibration file cannot be used, scans keep the thesis's mounting: %1")
+                    .arg(QString::fromStdString(calibration.error().message)));
+      ok = false;
+    }
+  }
+  workflow_->setScanOptions(scan);
+  workflow_->setPipelineParams(settings.pipeline);
+  return ok;
+}
+
+void MainWindow::editSettings() {
+  SettingsDialog dialog(settings_, !session_dir_.isEmpty(), this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  QSettings store;
+  saveStationSettings(store, dialog.settings());
+  applySettings(dialog.settings());
+  appendLog(tr("Settings saved to %1").arg(store.fileName()));
+  if (dialog.reprocessRequested()) processSession();
 }
 
 void MainWindow::stopStation() {

@@ -28,6 +28,7 @@ std::uint64_t simulatedSeedOf(const QString& plant_id) {
 ScanWorkflow::ScanWorkflow(StationController& station, SessionProcessor& processor,
                            PlantQueueModel& queue, QObject* parent)
     : QObject(parent), station_(station), processor_(processor), queue_(queue) {
+  recorder_.setMaxThreadCount(1);  // one database writer
   connect(station_.worker(), &StationWorker::scanFinished, this, &ScanWorkflow::onScanFinished);
   connect(station_.worker(), &StationWorker::progressed, this,
           [this](const QString&, double fraction, const QString& stage) {
@@ -49,6 +50,19 @@ ScanWorkflow::ScanWorkflow(StationController& station, SessionProcessor& process
   connect(&processor_, &SessionProcessor::failed, this, &ScanWorkflow::onProcessed);
 }
 
+ScanWorkflow::~ScanWorkflow() {
+  // The task's queued continuation is dropped with this object; the write itself completes.
+  recorder_.waitForDone();
+}
+
+void ScanWorkflow::setScanOptions(const ScanRequest& scan) {
+  scan_options_ = scan;
+}
+
+void ScanWorkflow::setSettleMs(int ms) {
+  scan_options_.settle_ms = ms;
+}
+
 bool ScanWorkflow::scanPlant() {
   return startAcquisition(true);
 }
@@ -65,13 +79,12 @@ bool ScanWorkflow::startAcquisition(bool then_process) {
     return false;
   }
   const QueuedPlant& plant = queue_.plantAt(row);
-  ScanRequest request;
+  ScanRequest request = scan_options_;
   request.plant_id = plant.id;
   request.batch = plant.batch;
   request.treatment = plant.treatment;
   request.out_root = sessions_root_;
   request.seed = simulatedSeedOf(plant.id);
-  request.settle_ms = settle_ms_;
   if (!station_.scan(request)) return false;
   row_ = row;
   process_after_acquire_ = then_process;
@@ -106,7 +119,7 @@ bool ScanWorkflow::processSession(const QString& dir) {
 }
 
 bool ScanWorkflow::startProcessing(const QString& dir, int row) {
-  if (!processor_.start(dir)) return false;
+  if (!processor_.start(dir, pipeline_)) return false;
   row_ = row;
   step_ = Step::Processing;
   processing_dir_ = dir;
@@ -117,10 +130,26 @@ bool ScanWorkflow::startProcessing(const QString& dir, int row) {
 void ScanWorkflow::onProcessed(const QString& dir, const QString& error) {
   if (step_ != Step::Processing || dir != processing_dir_) return;
   processing_dir_.clear();
-  const QString problem =
-      error.isEmpty() ? recordInDatabase(dir) : tr("Processing %1 failed: %2").arg(dir, error);
+  if (!error.isEmpty()) return finishSession(dir, tr("Processing %1 failed: %2").arg(dir, error), false);
+  startRecording(dir);
+}
+
+void ScanWorkflow::startRecording(const QString& dir) {
+  step_ = Step::Recording;
+  // Off the GUI thread: opening the file and the transaction's fsync take tens of ms.
+  recorder_.start([this, dir, database = database_path_] {
+    QString line;
+    const QString problem = recordSession(database, dir, line);
+    QMetaObject::invokeMethod(this, [this, dir, problem, line] {
+      if (!line.isEmpty()) emit logged(line);
+      finishSession(dir, problem, true);
+    }, Qt::QueuedConnection);
+  });
+}
+
+void ScanWorkflow::finishSession(const QString& dir, const QString& problem, bool processed) {
   if (row_ >= 0) {
-    if (error.isEmpty()) {
+    if (processed) {
       queue_.setStatus(row_, problem.isEmpty() ? PlantStatus::Scanned : PlantStatus::Failed, problem, dir,
                        QDateTime::currentDateTime());
     } else {
@@ -165,14 +194,9 @@ bool ScanWorkflow::processSessions(const QStringList& dirs) {
 }
 
 bool ScanWorkflow::computeParameters(const QString& dir) {
-  if (busy()) return false;
-  const QString problem = recordInDatabase(dir);
-  if (!problem.isEmpty()) {
-    emit finished(problem);
-    return false;
-  }
-  emit parametersComputed(dir);
-  emit finished(QString());
+  if (busy() || dir.isEmpty()) return false;
+  row_ = -1;
+  startRecording(dir);
   return true;
 }
 
@@ -191,14 +215,14 @@ void ScanWorkflow::end(const QString& error) {
   emit finished(error);
 }
 
-QString ScanWorkflow::recordInDatabase(const QString& dir) {
-  // One short transaction of a few dozen rows: milliseconds, so it stays on the GUI thread.
-  auto store = core::TraitStore::open(database_path_.toStdString());
+QString ScanWorkflow::recordSession(const QString& database, const QString& dir, QString& log_line) {
+  auto store = core::TraitStore::open(database.toStdString());
   if (!store) return tr("The trait database cannot be used: %1").arg(QString::fromStdString(store.error().message));
   auto outcome = store->importSession(dir.toStdString());
-  if (!outcome) return tr("Could not record %1 in the trait database: %2").arg(dir, QString::fromStdString(outcome.error().message));
-  emit logged(tr("%1 %2 in %3")
-                  .arg(dir, *outcome == core::ImportOutcome::Replaced ? tr("replaced") : tr("recorded"), database_path_));
+  if (!outcome)
+    return tr("Could not record %1 in the trait database: %2").arg(dir, QString::fromStdString(outcome.error().message));
+  log_line = tr("%1 %2 in %3")
+                 .arg(dir, *outcome == core::ImportOutcome::Replaced ? tr("replaced") : tr("recorded"), database);
   return QString();
 }
 

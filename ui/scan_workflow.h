@@ -2,6 +2,10 @@
 #pragma once
 
 #include <QObject>
+#include <QThreadPool>
+
+#include "core/pipeline.h"
+#include "ui/station_worker.h"
 #include <QString>
 #include <QStringList>
 
@@ -10,7 +14,6 @@ namespace phenoarm::ui {
 class PlantQueueModel;
 class SessionProcessor;
 class StationController;
-struct ScanRequest;
 
 /// The thesis's workflow for the queue's current plant: "Acquire 3D data" (the arm moves the
 /// ToF camera through the views and a session is recorded), "Process 3D data" (the pipeline
@@ -23,11 +26,13 @@ class ScanWorkflow : public QObject {
 
  public:
   /// The step running.
-  enum class Step { Idle, Acquiring, Processing };
+  enum class Step { Idle, Acquiring, Processing, Recording };
 
   /// Uses (does not own) the station, the processor and the queue; all must outlive it.
   ScanWorkflow(StationController& station, SessionProcessor& processor, PlantQueueModel& queue,
                QObject* parent = nullptr);
+  /// Waits for a database write in progress.
+  ~ScanWorkflow() override;
 
   /// Where new sessions are written (created when missing).
   void setSessionsRoot(const QString& dir) { sessions_root_ = dir; }
@@ -35,8 +40,13 @@ class ScanWorkflow : public QObject {
   /// The SQLite trait database the parameters go into.
   void setDatabasePath(const QString& path) { database_path_ = path; }
   QString databasePath() const { return database_path_; }
+  /// The view plan, settle time, calibration and ToF source of the next scans (the plant
+  /// fields and out_root of `scan` are ignored).
+  void setScanOptions(const ScanRequest& scan);
   /// Wait at each view before capturing, milliseconds (vibration dies down).
-  void setSettleMs(int ms) { settle_ms_ = ms; }
+  void setSettleMs(int ms);
+  /// The pipeline parameters of the next processing runs.
+  void setPipelineParams(const core::PipelineParams& params) { pipeline_ = params; }
 
   /// Acquire, process and compute for the current plant. False (nothing starts) while a
   /// run is busy, with no current plant, or when the sessions folder cannot be made.
@@ -51,8 +61,9 @@ class ScanWorkflow : public QObject {
   /// stops the run in progress and starts no more. False while a run is busy.
   bool processSessions(const QStringList& dirs);
   /// Records the processed session in `dir` in the trait database (replacing its rows
-  /// when it was recorded before) and reports it through parametersComputed(). The error
-  /// (an unprocessed session, an unusable database) goes to failed(); false then.
+  /// when it was recorded before) on a helper thread, then reports parametersComputed() and
+  /// finished(); an unprocessed session or an unusable database ends in finished(error).
+  /// False, starting nothing, while a run is busy.
   bool computeParameters(const QString& dir);
   /// Cancels the run: an acquisition stops the arm and keeps the views recorded so far in
   /// the session's `.partial` folder (no session is created), a processing run stops and
@@ -79,15 +90,19 @@ class ScanWorkflow : public QObject {
   void onScanFinished(const QString& plant_id, const QString& session_dir, const QString& error);
   bool startProcessing(const QString& dir, int row);
   void onProcessed(const QString& dir, const QString& error);
+  void startRecording(const QString& dir);
+  void finishSession(const QString& dir, const QString& problem, bool processed);
   void end(const QString& error);
-  QString recordInDatabase(const QString& dir);
+  /// Any thread: imports `dir` into `database`; returns the problem, or empty and the log line.
+  static QString recordSession(const QString& database, const QString& dir, QString& log_line);
 
   StationController& station_;
   SessionProcessor& processor_;
   PlantQueueModel& queue_;
   QString sessions_root_;
   QString database_path_;
-  int settle_ms_ = 200;
+  ScanRequest scan_options_;
+  core::PipelineParams pipeline_;
   Step step_ = Step::Idle;
   bool process_after_acquire_ = false;
   int row_ = -1;            ///< the queue row of the run, -1 for a session opened from disk
@@ -95,6 +110,7 @@ class ScanWorkflow : public QObject {
   QStringList batch_;       ///< sessions of processSessions() not started yet
   int batch_total_ = 0;     ///< sessions of the batch running, 0 when none
   QStringList batch_failures_;
+  QThreadPool recorder_;  ///< the database writes, off the GUI thread
 };
 
 }  // namespace phenoarm::ui

@@ -22,9 +22,11 @@ StationController::~StationController() {
   worker_.reset();
 }
 
-void StationController::connectArm(const QString& host, quint16 port) {
+void StationController::connectArm(const QString& host, quint16 port, int override_percent) {
   StationWorker* worker = worker_.get();
-  QMetaObject::invokeMethod(worker, [worker, host, port] { worker->connectArm(host, port); },
+  QMetaObject::invokeMethod(worker, [worker, host, port, override_percent] {
+    worker->connectArm(host, port, override_percent);
+  },
                             Qt::QueuedConnection);
 }
 

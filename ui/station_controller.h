@@ -22,7 +22,7 @@ class StationController : public QObject {
   /// Stops a scan in progress (servo off), shuts the arm down and joins the thread.
   ~StationController() override;
 
-  void connectArm(const QString& host, quint16 port);
+  void connectArm(const QString& host, quint16 port, int override_percent = 10);
   void disconnectArm();
   /// Queues the scan of `request`; returns false, starting nothing, while a scan runs.
   bool scan(const ScanRequest& request);

@@ -6,6 +6,7 @@
 #include "devices/acquisition/station_config.h"
 #include "devices/acquisition/view_planner.h"
 #include "devices/arm/melfa_client.h"
+#include "devices/tof/replay_tof_camera.h"
 #include "devices/tof/sim_tof_camera.h"
 
 namespace phenoarm::ui {
@@ -44,13 +45,14 @@ StationWorker::~StationWorker() {
   if (arm_) arm_->shutdown();
 }
 
-void StationWorker::connectArm(const QString& host, quint16 port) {
+void StationWorker::connectArm(const QString& host, quint16 port, int override_percent) {
   {
     std::lock_guard lock(arm_mutex_);
     if (arm_) arm_->shutdown();
     devices::MelfaClientOptions options;
     options.host = host.toStdString();
     options.port = port;
+    options.override_percent = override_percent;
     // The driver checks every target against the station the planner plans for.
     options.safety = devices::simulatedStationConfig().safety;
     arm_ = std::make_unique<devices::MelfaClient>(options);
@@ -114,12 +116,17 @@ void StationWorker::scan(const ScanRequest& r) {
   if (!joints) return fail(text(joints.error()));
 
   const auto scene = devices::acquisitionSceneParams();
-  const devices::StationConfig station = devices::simulatedStationConfig(scene);
-  const sim::ViewArc arc;  // the default three views
+  devices::StationConfig station = devices::simulatedStationConfig(scene);
+  const core::Pose simulated_flange_tof = station.calibration.T_flange_tof;
+  if (r.calibration) {
+    station.calibration = *r.calibration;
+    station.safety.T_flange_camera = station.calibration.T_flange_tof;
+  }
   devices::AcquisitionRequest request;
-  request.plan = devices::planViewsNearestFirst(station, arc, *joints);
+  request.plan = devices::planViewsNearestFirst(station, r.arc, *joints);
   if (!request.plan.allReachable())
-    return fail(QStringLiteral("The view plan has unreachable views; nothing was moved."));
+    return fail(QStringLiteral("The view plan has unreachable views; nothing was moved. Change the "
+                               "distance, elevation or number of views in Settings."));
   request.plant.id = r.plant_id.toStdString();
   request.plant.batch = r.batch.toStdString();
   request.plant.treatment = r.treatment.toStdString();
@@ -133,18 +140,24 @@ void StationWorker::scan(const ScanRequest& r) {
   const devices::SimulatedStationWorld world =
       devices::buildSimulatedStationWorld(scene, plant, r.seed);
   request.truth = world.plant.truth;
-  devices::SimTofOptions tof;
-  tof.T_flange_tof = station.calibration.T_flange_tof;
-  tof.seed = r.seed;
   devices::MelfaClient& arm = *arm_;
-  devices::SimTofCamera camera(world.world, [&arm] { return arm.readPose(); }, tof);
+  std::unique_ptr<devices::TofCamera> camera;
+  if (r.tof_replay_session.isEmpty()) {
+    devices::SimTofOptions tof;
+    tof.T_flange_tof = simulated_flange_tof;
+    tof.seed = r.seed;
+    camera = std::make_unique<devices::SimTofCamera>(world.world, [&arm] { return arm.readPose(); }, tof);
+  } else {
+    request.truth.reset();  // the replayed frames are not of the simulated plant
+    camera = std::make_unique<devices::ReplayTofCamera>(r.tof_replay_session.toStdString());
+  }
 
   devices::SequencerOptions options;
   options.settle = std::chrono::milliseconds(r.settle_ms);
   SignalProgress progress(*this, r.plant_id, stop_);
   emit logged(QStringLiteral("scan %1: %2 views").arg(r.plant_id).arg(request.plan.views.size()));
   const devices::AcquisitionResult result =
-      devices::acquireSession(arm, camera, request, r.out_root.toStdString(), options, progress);
+      devices::acquireSession(arm, *camera, request, r.out_root.toStdString(), options, progress);
   if (!result.status) {
     emit logged(QStringLiteral("scan %1: %2").arg(r.plant_id, text(result.status.error())));
     return fail(text(result.status.error()));

@@ -6,8 +6,13 @@
 #include <memory>
 #include <mutex>
 
+#include <optional>
+
 #include <QObject>
 #include <QString>
+
+#include "core/session.h"
+#include "devices/sim/session_simulator.h"
 
 namespace phenoarm::devices {
 class MelfaClient;
@@ -23,6 +28,13 @@ struct ScanRequest {
   QString out_root;        ///< the folder the session goes into
   std::uint64_t seed = 1;  ///< the simulated plant (its growth stage follows from it)
   int settle_ms = 200;     ///< wait at each view before capturing
+  devices::sim::ViewArc arc;  ///< the views (default: the station's three)
+  /// The calibration the session records and plans with; empty: the station's (the thesis's
+  /// mounting). The simulated camera stays where the simulator mounted it, so a wrong file
+  /// shows up as badly merged views, as on the real station.
+  std::optional<core::CalibrationInfo> calibration;
+  /// Non-empty: the ToF frames are played back from this session instead of rendered.
+  QString tof_replay_session;
 };
 
 /// The station's devices on their own thread (architecture rule 3: drivers are synchronous,
@@ -39,7 +51,7 @@ class StationWorker : public QObject {
 
   /// Connects to the controller at host:port and turns the servo on; emits armConnected()
   /// or armFailed(). A connected arm is shut down first.
-  void connectArm(const QString& host, quint16 port);
+  void connectArm(const QString& host, quint16 port, int override_percent = 10);
   /// Servo off, release and close; emits armDisconnected().
   void disconnectArm();
   /// Moves the arm through the default three views around the plant of `request`, records

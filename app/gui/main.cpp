@@ -9,6 +9,7 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QPixmap>
+#include <QSettings>
 #include <QStringList>
 #include <QTimer>
 
@@ -18,6 +19,7 @@
 #include "ui/plant_queue_panel.h"
 #include "ui/scan_workflow.h"
 #include "ui/simulation_mode.h"
+#include "ui/station_settings.h"
 #include "ui/trait_panel.h"
 #include "ui/vtk_view.h"
 
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("phenoarm"));
   QApplication::setApplicationVersion(QStringLiteral(PHENOARM_VERSION));
+  QApplication::setOrganizationName(QStringLiteral("phenoarm"));  // QSettings: ~/.config/phenoarm/
 
   QCommandLineParser parser;
   parser.setApplicationDescription(
@@ -87,6 +90,12 @@ int main(int argc, char** argv) {
   // in the simulator as it closes.
   std::unique_ptr<phenoarm::ui::SimulationMode> simulation;
   phenoarm::ui::MainWindow window;
+  {
+    QSettings store;
+    QStringList warnings;
+    window.applySettings(phenoarm::ui::loadStationSettings(store, &warnings));
+    for (const QString& w : warnings) window.showWarning(w);
+  }
   window.show();
   if (parser.isSet(simulate)) {
     auto started = phenoarm::ui::SimulationMode::start(window);

@@ -40,6 +40,8 @@ inline QApplication& guiApp() {
     // The window keeps its trait database and scans in the user's data folder: a temporary one.
     static phenoarm::testing::TempDir data_home{"xdg_data"};
     ::setenv("XDG_DATA_HOME", data_home.path().c_str(), 1);
+    static phenoarm::testing::TempDir config_home{"xdg_config"};  // QSettings
+    ::setenv("XDG_CONFIG_HOME", config_home.path().c_str(), 1);
     VtkView::setDefaultSurfaceFormat();
     static int argc = 1;
     static char name[] = "test_ui";

@@ -21,6 +21,7 @@
 #include "trait_table_expectations.h"
 #include "ui/leaf_trait_model.h"
 #include "ui/plant_trait_model.h"
+#include "ui/scan_workflow.h"
 #include "ui/session_scene.h"
 #include "ui/trait_panel.h"
 
@@ -268,12 +269,16 @@ TEST_F(MainWindowTest, ProcessActionProcessesOnAWorkerAndFillsTheTable) {
   ASSERT_TRUE(window.processAction()->isEnabled());
 
   QSignalSpy finished(&window, &MainWindow::processingFinished);
+  QSignalSpy recorded(window.workflow(), &ScanWorkflow::finished);
   window.processAction()->trigger();
   // trigger() returned with the run still going: the GUI thread is free meanwhile.
   EXPECT_TRUE(window.processing());
   EXPECT_FALSE(window.processAction()->isEnabled());
   ASSERT_TRUE(finished.wait(60000)) << "processing did not finish within 60 s";
   EXPECT_TRUE(finished.first().at(1).toString().isEmpty()) << finished.first().at(1).toString().toStdString();
+  // Then the parameters go into the trait database, off the GUI thread too.
+  ASSERT_TRUE(recorded.count() > 0 || recorded.wait(10000));
+  EXPECT_EQ(recorded.first().at(0).toString(), QString());
   EXPECT_TRUE(std::filesystem::exists(dir / "results" / "traits.json"));
   EXPECT_FALSE(window.processing());
   EXPECT_TRUE(window.processAction()->isEnabled());

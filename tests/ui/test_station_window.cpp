@@ -34,6 +34,7 @@
 #include "ui/plant_queue_panel.h"
 #include "ui/scan_workflow.h"
 #include "ui/simulation_mode.h"
+#include "ui/station_settings.h"
 
 namespace phenoarm::ui {
 namespace {
@@ -142,6 +143,31 @@ TEST_F(StationWindowTest, ScansTheQueueWithTheButtonsAndExportsWhatTheTableShows
   const auto before = store->sessionCount();
   EXPECT_EQ(runToEnd(window_->processAction()), "");
   EXPECT_EQ(*store->sessionCount(), *before);
+}
+
+TEST_F(StationWindowTest, AppliedSettingsShapeTheNextScanAndItsProcessing) {
+  ASSERT_NO_FATAL_FAILURE(startStation(kFastArm));
+  StationSettings settings = window_->settings();
+  settings.view_count = 4;  // the default is 3 (two views 70 deg apart: the joint path crosses the keep-out)
+  settings.pipeline.segmentation.method = core::SegmentationMethod::Thesis;
+  settings.sessions_folder = test::qpath(sessions());
+  settings.trait_database = test::qpath(database());
+  settings.settle_ms = 0;
+  ASSERT_TRUE(window_->applySettings(settings));
+  EXPECT_EQ(runToEnd(window_->scanAction()), "");
+  const auto scanned = completeSessions();
+  ASSERT_EQ(scanned.size(), 1u);
+  auto manifest = core::readSessionManifest(scanned.front());
+  ASSERT_TRUE(manifest) << manifest.error().message;
+  EXPECT_EQ(manifest->views.size(), 4u);
+  auto traits = core::readTraits(scanned.front());
+  ASSERT_TRUE(traits) << traits.error().message;
+  EXPECT_EQ(traits->parameters.at("segmentation").at("method"), "thesis");
+
+  // A calibration file that cannot be read is refused and said so.
+  settings.calibration_file = test::qpath(tmp_.path() / "missing.calibration.json");
+  EXPECT_FALSE(window_->applySettings(settings));
+  EXPECT_TRUE(window_->lastError().contains(QStringLiteral("calibration"))) << window_->lastError().toStdString();
 }
 
 TEST_F(StationWindowTest, CancelMidScanKeepsNoPartialSessionAndTheNextScanWorks) {
