@@ -11,6 +11,7 @@
 #include "core/sqlite_statement.h"
 #include "core/trait_store_schema.h"
 #include "core/trait_table.h"
+#include "core/utc_time.h"
 
 namespace phenoarm::core {
 namespace fs = std::filesystem;
@@ -19,15 +20,6 @@ namespace {
 /// How long a writer waits for another process's transaction before giving up; an import
 /// transaction takes milliseconds, so this only runs out when something hangs.
 constexpr int kBusyTimeoutMs = 10000;
-
-std::string nowUtc() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
 
 /// Inserts `name` into a (key, name-columns) table unless present, and returns its key.
 Result<long long> keyOf(sqlite3* db, const fs::path& file, const char* insert_sql,
@@ -189,7 +181,7 @@ Result<ImportOutcome> TraitStore::importSession(const SessionManifest& m, const 
   } else {
     session.bindNull(5);
   }
-  session.bind(6, m.operator_name).bind(7, dir.string()).bind(8, doc.software).bind(9, nowUtc());
+  session.bind(6, m.operator_name).bind(7, dir.string()).bind(8, doc.software).bind(9, utcNow());
   if (session.step() != SQLITE_DONE) return traitStoreError(db_, path_, "store session " + m.id);
   const long long key = sqlite3_last_insert_rowid(db_);
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <iostream>
+#include <sstream>
 
 namespace phenoarm::app {
 
@@ -53,6 +54,20 @@ core::Result<long long> Args::integer(const std::string& name, long long fallbac
                                                               std::to_string(max) + ", got '" + *text + "'");
   }
   return v;
+}
+
+core::Result<double> Args::number(const std::string& name, double fallback, double lo, double hi) const {
+  auto text = value(name);
+  if (!text) return fallback;
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(*text, &used);
+    if (used == text->size() && v >= lo && v <= hi) return v;
+  } catch (const std::exception&) {
+  }
+  std::ostringstream m;
+  m << "--" << name << " takes a number in " << lo << " .. " << hi << ", not \"" << *text << "\"";
+  return core::makeError(core::ErrorCode::InvalidInput, m.str());
 }
 
 std::optional<Args> parseCommandArgs(int argc, char** argv, const char* command, const char* usage,

@@ -26,6 +26,8 @@ class Args {
   /// The option as an integer in [min, max]; `fallback` when absent.
   core::Result<long long> integer(const std::string& name, long long fallback, long long min,
                                   long long max) const;
+  /// The option as a number in [lo, hi]; `fallback` when absent.
+  core::Result<double> number(const std::string& name, double fallback, double lo, double hi) const;
 
  private:
   std::map<std::string, std::string> values_;

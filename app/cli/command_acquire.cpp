@@ -76,21 +76,6 @@ class InterruptibleProgress final : public core::Progress {
   bool interactive_ = ::isatty(STDERR_FILENO) != 0;
 };
 
-core::Result<double> number(const Args& args, const std::string& name, double fallback, double lo,
-                            double hi) {
-  auto text = args.value(name);
-  if (!text) return fallback;
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(*text, &used);
-    if (used == text->size() && v >= lo && v <= hi) return v;
-  } catch (const std::exception&) {
-  }
-  return core::makeError(core::ErrorCode::InvalidInput,
-                         "--" + name + " takes a number in " + std::to_string(lo) + " .. " +
-                             std::to_string(hi) + ", not \"" + *text + "\"");
-}
-
 void printPlan(const devices::ViewPlan& plan) {
   for (const devices::PlannedView& v : plan.views) {
     const Eigen::Vector3d c = v.T_base_tof.translation() * 1e3;
@@ -120,8 +105,8 @@ int acquireFromCommandLine(int argc, char** argv, const char* command, std::file
   auto seed = args->integer("seed", 1, 0, (1LL << 62));
   auto override_pct = args->integer("override", 10, 1, 100);
   auto settle_ms = args->integer("settle-ms", 200, 0, 60000);
-  auto distance = number(*args, "distance", 0.7, 0.1, 2.0);
-  auto elevation = number(*args, "elevation", 40, -30, 90);
+  auto distance = args->number("distance", 0.7, 0.1, 2.0);
+  auto elevation = args->number("elevation", 40, -30, 90);
   for (const core::Error* e :
        {views ? nullptr : &views.error(), seed ? nullptr : &seed.error(),
         override_pct ? nullptr : &override_pct.error(), settle_ms ? nullptr : &settle_ms.error(),

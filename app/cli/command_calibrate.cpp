@@ -16,6 +16,7 @@
 #include "calibration/sim_board_dslr.h"
 #include "calibration/view_plan.h"
 #include "core/thesis_mountings.h"
+#include "core/utc_time.h"
 #include "devices/acquisition/station_config.h"
 #include "devices/arm/arm_address.h"
 #include "devices/arm/melfa_client.h"
@@ -66,21 +67,6 @@ int bad(const std::string& what) {
   return 2;
 }
 
-core::Result<double> number(const Args& args, const std::string& name, double fallback, double lo,
-                            double hi) {
-  auto text = args.value(name);
-  if (!text) return fallback;
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(*text, &used);
-    if (used == text->size() && v >= lo && v <= hi) return v;
-  } catch (const std::exception&) {
-  }
-  std::ostringstream m;
-  m << "--" << name << " takes a number in " << lo << " .. " << hi << ", not \"" << *text << "\"";
-  return core::makeError(core::ErrorCode::InvalidInput, m.str());
-}
-
 // "X,Y,Z" with each |value| <= limit.
 core::Result<Eigen::Vector3d> triple(const Args& args, const std::string& name, double limit) {
   auto text = args.value(name);
@@ -95,15 +81,6 @@ core::Result<Eigen::Vector3d> triple(const Args& args, const std::string& name, 
   m << "--" << name << " takes three comma-separated numbers within +-" << limit
     << " (e.g. 2,-3,1.5), not \"" << *text << "\"";
   return core::makeError(core::ErrorCode::InvalidInput, m.str());
-}
-
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
 }
 
 // Grey copy of a delivered image (R = G = B for the simulator; a real one is weighted).
@@ -168,7 +145,7 @@ int runCalibrateCommand(int argc, char** argv) {
   auto views = args->integer("views", 12, 1, 40);
   auto seed = args->integer("seed", 1, 0, (1LL << 62));
   auto override_pct = args->integer("override", 10, 1, 100);
-  auto distance = number(*args, "board-distance", 0.5, 0.45, 0.8);
+  auto distance = args->number("board-distance", 0.5, 0.45, 0.8);
   auto offset_mm = triple(*args, "true-mounting-offset-mm", 50.0);
   auto rot_deg = triple(*args, "true-mounting-rot-deg", 10.0);
   for (const core::Error* e :
@@ -266,7 +243,7 @@ int runCalibrateCommand(int argc, char** argv) {
     std::cerr << "phenoarm-cli calibrate: cancelled; nothing written.\n";
     return 1;
   }
-  const std::string date = utcNow();
+  const std::string date = core::utcNow();
   calibration.dslr = result->bestMounting(date);
   calibration.dslr_intrinsics = result->intrinsics;
   calibration.dslr_intrinsics.date = date;

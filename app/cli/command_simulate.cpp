@@ -7,6 +7,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "core/utc_time.h"
 #include "devices/sim/session_simulator.h"
 
 namespace phenoarm::app {
@@ -38,15 +39,6 @@ class ConsoleProgress final : public core::Progress {
   bool interactive_ = ::isatty(STDERR_FILENO) != 0;
 };
 
-std::string nowUtc() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
 }  // namespace
 
 int runSimulateCommand(int argc, char** argv) {
@@ -72,7 +64,7 @@ int runSimulateCommand(int argc, char** argv) {
     fixed_stage = *stage;
   }
   // --created fixes the timestamp (and so the session ids) for reproducible output.
-  const std::string created = args->value("created").value_or(nowUtc());
+  const std::string created = args->value("created").value_or(core::utcNow());
 
   int failures = 0;
   for (long long i = 0; i < *count; ++i) {

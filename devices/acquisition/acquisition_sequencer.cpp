@@ -13,6 +13,7 @@
 #include "core/pcd_io.h"
 #include "core/pose.h"
 #include "core/units.h"
+#include "core/utc_time.h"
 
 namespace phenoarm::devices {
 
@@ -27,25 +28,6 @@ constexpr std::chrono::milliseconds kCancelPoll{10};
 
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string utcNow(bool with_millis) {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[40];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &tm);
-  std::string out = text;
-  if (with_millis) {
-    const auto ms =
-        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() %
-        1000;
-    char frac[8];
-    std::snprintf(frac, sizeof frac, ".%03d", static_cast<int>(ms));
-    out += frac;
-  }
-  return out + "Z";
 }
 
 /// "2026-12-14T10:03:22Z", as the session format's "created".
@@ -181,7 +163,7 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
                           "The view plan has unreachable views, so nothing was moved:\n" +
                               request.plan.problems() +
                               "Change the distance, elevation or azimuths, or the plant's place."));
-  const std::string created = request.created_utc.empty() ? utcNow(false) : request.created_utc;
+  const std::string created = request.created_utc.empty() ? core::utcNow(false) : request.created_utc;
   if (!isIsoUtc(created))
     return fail(
         makeError(ErrorCode::InvalidInput,
@@ -323,7 +305,7 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
     record.file = std::string("views/") + name + ".pcd";
     record.T_base_flange = *before;
     record.controller_pose = core::formatControllerPoseString(core::controllerFromPose(*before));
-    record.time = utcNow(true);
+    record.time = core::utcNow(true);
     record.extra["azimuth_deg"] = view.azimuth_deg;
     if (auto s = core::writeViewPcd(partial_dir / record.file, frame->cloud); !s)
       return stopWith("failed", makeError(s.error().code, label + ": " + s.error().message));

@@ -6,28 +6,8 @@
 set -euo pipefail
 cli="$1"
 melfa_sim="$2"
-tmp=$(mktemp -d)
-sim_pid=""
-cleanup() {
-  if [ -n "$sim_pid" ]; then kill "$sim_pid" 2>/dev/null || true; wait "$sim_pid" 2>/dev/null || true; fi
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-# Starts melfa-sim on a free port with the given extra options; sets $port.
-start_sim() {
-  if [ -n "$sim_pid" ]; then kill "$sim_pid"; wait "$sim_pid" 2>/dev/null || true; fi
-  rm -f "$tmp/sim.log"  # else the previous simulator's port could be read
-  "$melfa_sim" --port 0 --time-scale 20 "$@" > "$tmp/sim.log" 2>&1 &
-  sim_pid=$!
-  for _ in $(seq 50); do
-    port=$(sed -n 's/.*listening on [0-9.]*:\([0-9]*\).*/\1/p' "$tmp/sim.log" 2>/dev/null || true)
-    [ -n "$port" ] && return 0
-    sleep 0.1
-  done
-  fail "melfa-sim did not start: $(cat "$tmp/sim.log")"
-}
+# shellcheck source=melfa_sim_fixture.sh
+source "$(dirname "$0")/melfa_sim_fixture.sh"
 
 # Runs the CLI expecting exit code $1; stderr goes to $tmp/err.txt.
 expect_exit() {
