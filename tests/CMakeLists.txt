@@ -45,6 +45,10 @@ set_tests_properties(CliDb PROPERTIES TIMEOUT 300)
 add_test(NAME CliStats COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_stats.sh $<TARGET_FILE:phenoarm-cli>)
 set_tests_properties(CliStats PROPERTIES TIMEOUT 60)
 
+# Leaf diagnosis from the command line (simulate-leaves, train, diagnose held-out plants, refusals).
+add_test(NAME CliDiagnosis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_diagnosis.sh $<TARGET_FILE:phenoarm-cli>)
+set_tests_properties(CliDiagnosis PROPERTIES TIMEOUT 180)
+
 # Acquisition against melfa-sim on loopback (acquire, process, alarm mid-sequence, bad input).
 add_test(NAME CliAcquire COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_acquire.sh
          $<TARGET_FILE:phenoarm-cli> $<TARGET_FILE:melfa-sim>)

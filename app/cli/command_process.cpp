@@ -58,19 +58,23 @@ int runProcessCommand(int argc, char** argv) {
     store = std::move(*opened);
   }
 
-  // Workers take the next session from a shared counter; output lines are serialised.
+  // Workers take the next session from a shared counter. What follows a finished session
+  // (its output line and, with --db, its database write) happens under one mutex: the pipeline
+  // runs in parallel, the one TraitStore is used by one thread at a time (an SQLite
+  // connection may move between threads, never be used by two at once) and the database is
+  // updated in this same run, one transaction per session, as each finishes.
   std::atomic<std::size_t> next{0};
   std::atomic<int> failures{0};
   std::size_t done = 0;
-  std::mutex print;
+  std::mutex finish;  // output lines and database writes
   auto worker = [&] {
     core::NullProgress progress;
     for (std::size_t i = next++; i < sessions->size(); i = next++) {
       const auto& dir = (*sessions)[i];
       auto result = core::processSession(dir, params, progress);
-      std::lock_guard<std::mutex> lock(print);
+      std::lock_guard<std::mutex> lock(finish);
       ++done;
-      // Recorded from the files just written, as 'db import' would (under the lock: one writer).
+      // Recorded from the files just written, as 'db import' would.
       auto recorded = result && store ? store->importSession(dir)
                                       : core::Result<core::ImportOutcome>(core::ImportOutcome::Added);
       if (result && !recorded) {

@@ -39,4 +39,13 @@ int runCalibrationInitCommand(int argc, char** argv);
 /// `phenoarm-cli calibrate dslr --arm HOST:PORT --out FILE ...`: DSLR hand-eye calibration.
 int runCalibrateCommand(int argc, char** argv);
 
+/// `phenoarm-cli train --images DIR --out MODEL.json ...`: trains the leaf diagnosis.
+int runTrainCommand(int argc, char** argv);
+
+/// `phenoarm-cli diagnose --model MODEL.json IMAGE_OR_DIR...`: per leaf and per plant calls.
+int runDiagnoseCommand(int argc, char** argv);
+
+/// `phenoarm-cli simulate-leaves --out DIR ...`: a labelled folder of simulated leaf images.
+int runSimulateLeavesCommand(int argc, char** argv);
+
 }  // namespace phenoarm::app

@@ -20,6 +20,9 @@ constexpr const char* kUsage =
     "  db         record sessions in the trait database (import) and export tables from it\n"
     "  stats      batch statistics and the infection effect test of an exported trait table\n"
     "  evaluate   compare results with the truth of simulated sessions\n"
+    "  simulate-leaves  write a labelled folder of simulated DSLR leaf images\n"
+    "  train      train the leaf diagnosis (texture + naive Bayes) from a labelled image folder\n"
+    "  diagnose   call leaf images and plants healthy or infected with a trained model\n"
     "Run 'phenoarm-cli COMMAND --help' for the options of a command.\n";
 
 }  // namespace
@@ -44,6 +47,9 @@ int main(int argc, char** argv) {
   if (command == "db") return phenoarm::app::runDbCommand(argc, argv);
   if (command == "stats") return phenoarm::app::runStatsCommand(argc, argv);
   if (command == "evaluate") return phenoarm::app::runEvaluateCommand(argc, argv);
+  if (command == "simulate-leaves") return phenoarm::app::runSimulateLeavesCommand(argc, argv);
+  if (command == "train") return phenoarm::app::runTrainCommand(argc, argv);
+  if (command == "diagnose") return phenoarm::app::runDiagnoseCommand(argc, argv);
   std::cerr << "phenoarm-cli: unknown command '" << command << "'\n" << kUsage;
   return 2;
 }

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/cli/leaf_image_files.h"
+#include "core/diagnosis.h"
+#include "core/diagnosis_model_json.h"
+#include "core/image_io.h"
+
+namespace phenoarm::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "usage: phenoarm-cli diagnose --model MODEL.json IMAGE_OR_DIR...\n"
+    "  Diagnoses leaf images with a model written by 'phenoarm-cli train': per image the\n"
+    "  posterior of each class (normalised, the texture windows combined) and the call.\n"
+    "  A folder contributes its leaf images (PNG, JPEG, TIFF) and those of its subfolders named\n"
+    "  after the model's classes (healthy/, infected/): these are labelled, and the accuracy\n"
+    "  against the labels is printed.\n"
+    "  Plants: images named PLANTID_*.png (the name up to the first '_', e.g.\n"
+    "  P017_leaf2_day3.png is plant P017) are combined into one call per plant over all the\n"
+    "  arguments (all its leaves and sampling days, each weighted equally, by the mean log\n"
+    "  posterior); images whose name has no '_' get no plant call.\n"
+    "  Exit code 0; 1 when some images could not be diagnosed (each is listed with the\n"
+    "  reason); 2 on a usage or input error (missing path, a folder without images, a\n"
+    "  malformed model file).\n";
+
+struct Input {
+  fs::path file;
+  int label = -1;  ///< class index of the model when the folder names it, else -1
+};
+
+std::string fmt(const char* spec, double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, spec, v);
+  return text;
+}
+
+double pct(long a, long b) { return b > 0 ? 100.0 * static_cast<double>(a) / b : 0.0; }
+
+std::string posteriorText(const core::DiagnosisModel& model, const std::vector<double>& p) {
+  std::string out;
+  for (std::size_t c = 0; c < p.size(); ++c)
+    out += "p(" + model.classifier.classes[c] + ")=" + fmt("%.4g", p[c]) + " ";
+  return out;
+}
+
+/// The class a call names: the positive class, else the other one of a two-class model.
+std::string callName(const core::DiagnosisModel& model, bool positive) {
+  if (positive) return model.positive_class;
+  for (const auto& c : model.classifier.classes)
+    if (c != model.positive_class && model.classifier.classes.size() == 2) return c;
+  return "not-" + model.positive_class;
+}
+
+}  // namespace
+
+int runDiagnoseCommand(int argc, char** argv) {
+  int exit_code = 0;
+  auto args = parseCommandArgs(argc, argv, "diagnose", kUsage, {"model"}, {}, exit_code);
+  if (!args) return exit_code;
+  auto fail = [](const std::string& message) {
+    std::cerr << "phenoarm-cli diagnose: " << message << "\n";
+    return 2;
+  };
+  const auto model_path = args->value("model");
+  if (!model_path) return fail(std::string("--model MODEL.json is required\n") + kUsage);
+  if (args->positional().empty()) return fail(std::string("give leaf images or folders\n") + kUsage);
+  auto model = core::loadDiagnosisModel(*model_path);
+  if (!model) {
+    return fail(model.error().message +
+                " (write a model with 'phenoarm-cli train --images DIR --out MODEL.json')");
+  }
+  const auto& classes = model->classifier.classes;
+  const auto positive = static_cast<std::size_t>(
+      std::find(classes.begin(), classes.end(), model->positive_class) - classes.begin());
+
+  std::vector<Input> inputs;
+  std::error_code ec;
+  for (const std::string& arg : args->positional()) {
+    if (fs::is_regular_file(arg, ec)) {
+      inputs.push_back({arg, -1});
+    } else if (fs::is_directory(arg, ec)) {
+      const std::size_t before = inputs.size();
+      for (const auto& f : listLeafImages(arg)) inputs.push_back({f, -1});
+      for (std::size_t c = 0; c < classes.size(); ++c) {
+        for (const auto& f : listLeafImages(fs::path(arg) / classes[c]))
+          inputs.push_back({f, static_cast<int>(c)});
+      }
+      if (inputs.size() == before) {
+        return fail(arg + " holds no leaf images (PNG, JPEG, TIFF), directly or in class "
+                          "subfolders (healthy/, infected/)");
+      }
+    } else {
+      return fail(arg + " does not exist; give leaf image files or folders of them");
+    }
+  }
+
+  long failed = 0, labelled = 0, correct = 0, tp = 0, fn = 0, fp = 0, tn = 0;
+  std::map<std::string, std::vector<core::LeafDiagnosis>> by_plant;
+  std::map<std::string, std::vector<int>> plant_labels;
+  for (const auto& in : inputs) {
+    auto img = core::readImage(in.file);
+    auto leaf = img ? core::diagnoseLeaf(*model, *img) : core::Result<core::LeafDiagnosis>(img.error());
+    if (!leaf) {
+      std::cout << in.file.string() << "  not diagnosed: " << (img ? "" : "unreadable: ")
+                << leaf.error().message << "\n";
+      ++failed;
+      continue;
+    }
+    std::cout << in.file.string() << "  " << posteriorText(*model, leaf->posterior) << "call="
+              << callName(*model, leaf->positive)
+              << " windows=" << leaf->window_posteriors.size();
+    if (in.label >= 0) {
+      const bool truth = static_cast<std::size_t>(in.label) == positive;
+      std::cout << " truth=" << classes[static_cast<std::size_t>(in.label)];
+      ++labelled;
+      correct += leaf->positive == truth;
+      (truth ? (leaf->positive ? tp : fn) : (leaf->positive ? fp : tn))++;
+    }
+    std::cout << "\n";
+    if (const auto plant = plantIdOfImage(in.file); !plant.empty()) {
+      leaf->texture = {};  // only the posteriors are combined
+      by_plant[plant].push_back(std::move(*leaf));
+      plant_labels[plant].push_back(in.label);
+    }
+  }
+
+  long plants_labelled = 0, plants_correct = 0;
+  if (!by_plant.empty()) std::cout << "Plants (leaves and days combined by mean log posterior):\n";
+  for (const auto& [plant, leaves] : by_plant) {
+    auto call = core::diagnosePlant(*model, leaves);
+    if (!call) return fail(call.error().message);
+    std::cout << "plant " << plant << "  " << posteriorText(*model, call->posterior) << "call="
+              << callName(*model, call->positive)
+              << " images=" << call->leaves;
+    // A plant's truth is known when all its images carry the same label.
+    const auto& labels = plant_labels[plant];
+    if (labels.front() >= 0 &&
+        std::all_of(labels.begin(), labels.end(), [&](int l) { return l == labels.front(); })) {
+      const bool truth = static_cast<std::size_t>(labels.front()) == positive;
+      std::cout << " truth=" << classes[static_cast<std::size_t>(labels.front())];
+      ++plants_labelled;
+      plants_correct += call->positive == truth;
+    }
+    std::cout << "\n";
+  }
+  if (labelled > 0) {
+    std::cout << "Accuracy per image: " << fmt("%.1f", pct(correct, labelled)) << " % ("
+              << correct << " of " << labelled << "); sensitivity "
+              << fmt("%.1f", pct(tp, tp + fn)) << " %, specificity " << fmt("%.1f", pct(tn, tn + fp))
+              << " %\n";
+  }
+  if (plants_labelled > 0) {
+    std::cout << "Accuracy per plant: " << fmt("%.1f", pct(plants_correct, plants_labelled))
+              << " % (" << plants_correct << " of " << plants_labelled << ")\n";
+  }
+  if (failed > 0) {
+    std::cerr << "phenoarm-cli diagnose: " << failed << " of " << inputs.size()
+              << " images could not be diagnosed (listed above)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace phenoarm::app
