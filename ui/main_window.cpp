@@ -156,6 +156,13 @@ void MainWindow::buildMenusAndToolbar() {
   view_menu->addSeparator();
   QAction* reset = view_menu->addAction(tr("&Reset view"), this, &MainWindow::resetView);
   reset->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
+  QAction* shot = view_menu->addAction(tr("Save &screenshot..."), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save the 3D view as"),
+                                                      QStringLiteral("phenoarm-view.png"), tr("PNG images (*.png)"));
+    if (!path.isEmpty() && saveScreenshot(path)) statusBar()->showMessage(tr("Saved %1").arg(path));
+  });
+  shot->setObjectName(QStringLiteral("save_screenshot"));
+  view_menu->addSeparator();
   view_menu->addAction(sessions_dock_->toggleViewAction());
   view_menu->addAction(traits_dock_->toggleViewAction());
   view_menu->addAction(station_dock_->toggleViewAction());
@@ -358,6 +365,13 @@ QString MainWindow::summary() const {
       .arg(plant_id_.isEmpty() ? tr("(no id)") : plant_id_)
       .arg(scene_->cloud().T_base_tof.size())
       .arg(QLocale().toString(static_cast<qulonglong>(scene_->pointCount())));
+}
+
+bool MainWindow::saveScreenshot(const QString& path) {
+  const QImage frame = view_->grabFrame();
+  if (!frame.isNull() && frame.save(path, "PNG")) return true;
+  showError(tr("Could not save the screenshot to %1: choose a folder you can write to.").arg(path));
+  return false;
 }
 
 void MainWindow::showEvent(QShowEvent* event) {

@@ -76,6 +76,10 @@ class MainWindow : public QMainWindow {
   /// Whether `mode` can be chosen for the session shown (View and Height always can).
   bool colourModeAvailable(ColourMode mode) const;
 
+  /// Saves the 3D view as rendered now to `path` (PNG). False, with the reason shown, when
+  /// the file cannot be written.
+  bool saveScreenshot(const QString& path);
+
   /// The last error shown (opening, reading results, processing); empty after a clean open.
   QString lastError() const { return last_error_; }
   /// The status-bar summary: plant id, view count, point count.

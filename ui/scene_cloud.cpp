@@ -56,6 +56,7 @@ SceneCloud buildSceneCloud(const core::LoadedSession& session) {
     const core::Pose T_base_tof =
         session.manifest.views[i].T_base_flange * session.manifest.calibration.T_flange_tof;
     scene.T_base_tof.push_back(T_base_tof);
+    scene.T_base_flange.push_back(session.manifest.views[i].T_base_flange);
     const Eigen::Matrix4f T = T_base_tof.matrix().cast<float>();
     const auto& points = session.views[i].points;
     for (std::size_t k = 0; k < points.size(); ++k) {

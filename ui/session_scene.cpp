@@ -18,6 +18,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include "core/units.h"
+#include "ui/camera_frusta.h"
 
 namespace phenoarm::ui {
 namespace {
@@ -39,35 +40,6 @@ vtkSmartPointer<vtkActor> makeActor(vtkPolyData* data) {
   actor->SetMapper(mapper);
   actor->GetProperty()->LightingOff();
   return actor;
-}
-
-vtkSmartPointer<vtkPolyData> makeCameraAxes(const std::vector<core::Pose>& T_base_tof,
-                                            double length) {
-  vtkNew<vtkPoints> points;
-  vtkNew<vtkCellArray> lines;
-  auto colours = makeColourArray(T_base_tof.size() * 6);
-  vtkIdType id = 0;
-  for (const core::Pose& T : T_base_tof) {
-    const Eigen::Vector3d origin = T.translation();
-    for (int axis = 0; axis < 3; ++axis) {
-      const Eigen::Vector3d tip = origin + length * T.linear().col(axis);
-      points->InsertNextPoint(origin.data());
-      points->InsertNextPoint(tip.data());
-      constexpr unsigned char kOn = 230, kOff = 30;
-      const unsigned char rgb[3] = {axis == 0 ? kOn : kOff, axis == 1 ? kOn : kOff,
-                                    axis == 2 ? kOn : kOff};
-      colours->SetTypedTuple(id, rgb);
-      colours->SetTypedTuple(id + 1, rgb);
-      const vtkIdType ends[2] = {id, id + 1};
-      lines->InsertNextCell(2, ends);
-      id += 2;
-    }
-  }
-  auto data = vtkSmartPointer<vtkPolyData>::New();
-  data->SetPoints(points);
-  data->SetLines(lines);
-  data->GetPointData()->SetScalars(colours);
-  return data;
 }
 
 // The box holding the central `fraction` of `points` along each axis; empty without points.
@@ -135,8 +107,10 @@ SessionScene::SessionScene(SceneCloud cloud) : cloud_(std::move(cloud)) {
   points_->GetPointData()->SetScalars(colours_);
   points_actor_ = makeActor(points_);
   points_actor_->GetProperty()->SetPointSize(kPointSizePx);
-  cameras_actor_ = makeActor(makeCameraAxes(cloud_.T_base_tof, kCameraAxisLengthM));
-  cameras_actor_->GetProperty()->SetLineWidth(2.0f);
+  frusta_actor_ = makeActor(makeFrustaPolyData(cloud_.T_base_tof));
+  frusta_actor_->GetProperty()->SetLineWidth(kMarkerLineWidthPx);
+  flange_axes_actor_ = makeActor(makeAxesPolyData(cloud_.T_base_flange, kFlangeAxisLengthM));
+  flange_axes_actor_->GetProperty()->SetLineWidth(kMarkerLineWidthPx);
   setColourMode(ColourMode::View);
 }
 
@@ -144,14 +118,16 @@ SessionScene::~SessionScene() = default;
 
 void SessionScene::addTo(vtkRenderer* renderer) {
   renderer->AddActor(points_actor_);
-  renderer->AddActor(cameras_actor_);
+  renderer->AddActor(frusta_actor_);
+  renderer->AddActor(flange_axes_actor_);
   if (results_) results_->addTo(renderer);
   renderer_ = renderer;
 }
 
 void SessionScene::removeFrom(vtkRenderer* renderer) {
   renderer->RemoveActor(points_actor_);
-  renderer->RemoveActor(cameras_actor_);
+  renderer->RemoveActor(frusta_actor_);
+  renderer->RemoveActor(flange_axes_actor_);
   if (results_) results_->removeFrom(renderer);
   if (renderer == renderer_) renderer_ = nullptr;
 }

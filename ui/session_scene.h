@@ -17,9 +17,10 @@ class vtkUnsignedCharArray;
 
 namespace phenoarm::ui {
 
-/// The VTK actors that show one session: every view's points in the base frame, a small
-/// axes triad (x red, y green, z blue) at each camera pose and, once the session was
-/// processed, its ResultsScene (shown instead of the raw points in Segmented mode).
+/// The VTK actors that show one session: every view's points in the base frame, each view's
+/// ToF camera frustum (a wire pyramid in the view's palette colour) and flange axes triad
+/// (x red, y green, z blue), both unlit and shown in every colour mode, and, once the session
+/// was processed, its ResultsScene (shown instead of the raw points in Segmented mode).
 /// Replacing or destroying the results frees GL resources: do it while the view's context
 /// is current. GUI thread only.
 class SessionScene {
@@ -58,7 +59,7 @@ class SessionScene {
   /// (width / height).
   void aimCamera(vtkRenderer* renderer, double aspect = 1.0) const;
 
-  /// The points, camera poses and labels shown.
+  /// The points, camera and flange poses and labels shown.
   const SceneCloud& cloud() const { return cloud_; }
   /// Number of points shown.
   std::size_t pointCount() const { return cloud_.points_base.size(); }
@@ -78,8 +79,11 @@ class SessionScene {
   /// plant (a factor on the fitted camera distance).
   static constexpr double kSegmentedElevationDeg = 30.0;
   static constexpr double kSegmentedMargin = 1.06;
-  /// Length of each camera-pose axis, metres.
-  static constexpr double kCameraAxisLengthM = 0.05;
+  /// Length of each flange axis, metres.
+  static constexpr double kFlangeAxisLengthM = 0.05;
+  /// Width of the frustum and flange-axis lines, screen pixels: thin, so they do not hide
+  /// the points.
+  static constexpr float kMarkerLineWidthPx = 1.0f;
 
  private:
   SceneCloud cloud_;
@@ -87,7 +91,8 @@ class SessionScene {
   vtkSmartPointer<vtkPolyData> points_;
   vtkSmartPointer<vtkUnsignedCharArray> colours_;
   vtkSmartPointer<vtkActor> points_actor_;
-  vtkSmartPointer<vtkActor> cameras_actor_;
+  vtkSmartPointer<vtkActor> frusta_actor_;
+  vtkSmartPointer<vtkActor> flange_axes_actor_;
   std::unique_ptr<ResultsScene> results_;
   vtkRenderer* renderer_ = nullptr;  ///< the renderer added to; not owned
 };

@@ -156,6 +156,22 @@ TEST_F(MainWindowTest, SphereSessionShowsEachViewAndNoTruthMode) {
   }
 }
 
+TEST_F(MainWindowTest, ScreenshotSavesTheRenderedViewAsPng) {
+  const auto dir = test::writeSphereSession(tmp_.path(), 2);
+  ASSERT_FALSE(dir.empty());
+  MainWindow window;
+  ASSERT_TRUE(window.openSession(qpath(dir))) << window.lastError().toStdString();
+  const QImage frame = renderedFrame(window);
+  const QString path = qpath(tmp_.path() / "view.png");
+  ASSERT_TRUE(window.saveScreenshot(path)) << window.lastError().toStdString();
+  QImage saved(path);
+  ASSERT_FALSE(saved.isNull());
+  EXPECT_EQ(saved.size(), frame.size());
+  EXPECT_GT(test::foregroundFraction(saved, background(window)), 0.01) << "the spheres are in the file";
+  EXPECT_FALSE(window.saveScreenshot(qpath(tmp_.path() / "no_such_folder" / "view.png")));
+  EXPECT_TRUE(window.lastError().contains(QStringLiteral("screenshot")));
+}
+
 TEST_F(MainWindowTest, NonexistentSessionFailsWithMessage) {
   MainWindow window;
   window.show();

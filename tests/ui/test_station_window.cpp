@@ -228,19 +228,30 @@ TEST_F(StationWindowTest, EventLoopStaysResponsiveDuringARealSpeedScan) {
   QElapsedTimer clock;
   qint64 last = -1;
   qint64 worst = 0;
+  qint64 worst_at = 0;
   QTimer tick;
   tick.setInterval(10);
   QObject::connect(&tick, &QTimer::timeout, [&] {
     const qint64 now = clock.elapsed();
-    if (last >= 0) worst = std::max(worst, now - last);
+    if (last >= 0 && now - last > worst) {
+      worst = now - last;
+      worst_at = now;
+    }
     last = now;
   });
+  // When the steps ended, to tell which one the worst gap follows.
+  qint64 acquired_at = -1, computed_at = -1;
+  QObject::connect(window_->workflow(), &ScanWorkflow::sessionAcquired, [&] { acquired_at = clock.elapsed(); });
+  QObject::connect(window_->workflow(), &ScanWorkflow::parametersComputed, [&] { computed_at = clock.elapsed(); });
   clock.start();
   tick.start();
   EXPECT_EQ(runToEnd(window_->scanAction(), 120000), "");
   tick.stop();
-  std::printf("event loop during a real-speed scan (%lld ms): worst gap %lld ms\n",
-              static_cast<long long>(clock.elapsed()), static_cast<long long>(worst));
+  std::printf("event loop during a real-speed scan (%lld ms): worst gap %lld ms ending at %lld ms "
+              "(session acquired at %lld ms, parameters computed at %lld ms)\n",
+              static_cast<long long>(clock.elapsed()), static_cast<long long>(worst),
+              static_cast<long long>(worst_at), static_cast<long long>(acquired_at),
+              static_cast<long long>(computed_at));
   // Moves last seconds at real speed: a gap of a second means the GUI waited on a device.
   // (The 100 ms target is measured and printed, not asserted: Xvfb's software renderer on a
   // loaded CI machine draws slowly.)
