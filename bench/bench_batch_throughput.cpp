@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < *sessions; ++i) {
     devices::sim::SimulatedSessionParams params;
     const auto seed = static_cast<std::uint64_t>(1 + i);
-    params.plant.stage = static_cast<devices::sim::GrowthStage>(2 + seed % 4);
+    params.plant.stage = devices::sim::growthStageForSeed(seed);
     auto dir = devices::sim::simulateSession(params, seed, sessions_dir, "2026-12-14T10:00:00Z", quiet);
     if (!dir) {
       std::cerr << "bench-batch-throughput: simulating plant " << seed << ": " << dir.error().message << "\n";

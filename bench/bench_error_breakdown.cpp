@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
     if (t.stem_diameter_m) diameter_mm.push_back((*t.stem_diameter_m - truth.stem_diameter_m) * 1000);
     if (t.stem_height_m) stem_err.push_back((*t.stem_height_m - truth.stem_height_m) / truth.stem_height_m * 100);
     if (opt.verbose) {
-      std::printf("plant %d V%d: truth %d measured %d missed", i, 2 + static_cast<int>(seed % 4), truth.leaf_count,
+      std::printf("plant %d V%d: truth %d measured %d missed", i, static_cast<int>(devices::sim::growthStageForSeed(seed)), truth.leaf_count,
                   t.leaf_count);
       for (std::size_t k = 1; k < found.size(); ++k)
         if (!found[k]) std::printf(" %zu(%.0fmm)", k, truth.leaves[k - 1].length_m * 1000);

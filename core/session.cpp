@@ -1,11 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/session.h"
 
+#include <cctype>
+
 #include "core/file_io.h"
 #include "core/json_reader.h"
 #include "core/pcd_io.h"
 
 namespace phenoarm::core {
+
+bool isValidPlantId(const std::string& id) {
+  if (id.empty() || id.size() > 64 || id == "." || id == "..") return false;
+  for (char c : id)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') return false;
+  return true;
+}
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -77,6 +77,10 @@ struct ImageRecord {
   nlohmann::json extra = nlohmann::json::object();  ///< unknown keys of this object, preserved
 };
 
+/// True when `id` can name a session folder: 1 to 64 ASCII letters, digits, '.', '_' or '-',
+/// and not "." or ".." (it must survive every file system and the CSV export unchanged).
+bool isValidPlantId(const std::string& id);
+
 /// The manifest, session.json. Unknown keys read from a file are kept in the `extra` member of
 /// the object they were found in (top level, plant, calibration, its intrinsics, workspace, each
 /// view and image) and written back unchanged; unknown device entries and fields are kept in

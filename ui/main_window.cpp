@@ -94,7 +94,7 @@ MainWindow::MainWindow(QWidget* parent)
   buildMenusAndToolbar();
   wireStation();
   syncColourControls();
-  syncProcessAction();
+  syncStationActions();
   resize(1440, 900);
   resizeDocks({traits_dock_}, {kTraitDockWidthPx}, Qt::Horizontal);
 }
@@ -239,7 +239,7 @@ bool MainWindow::openSession(const QString& dir) {
   }
   scene_->setColourMode(mode_);
   syncColourControls();
-  syncProcessAction();
+  syncStationActions();
   summary_label_->setText(summary());
   if (!results_problem.isEmpty()) {
     showError(results_problem);
@@ -325,11 +325,11 @@ void MainWindow::processSession() {
   // Through the workflow, so the parameters are recorded once the pipeline has run.
   if (session_dir_.isEmpty() || !workflow_->processSession(session_dir_)) return;
   statusBar()->showMessage(tr("Processing %1...").arg(session_dir_));
-  syncProcessAction();
+  syncStationActions();
 }
 
 void MainWindow::onProcessingEnded(const QString& dir, const QString& error) {
-  syncProcessAction();
+  syncStationActions();
   if (!error.isEmpty()) {
     showError(tr("Processing %1 failed: %2").arg(dir, error));
   } else if (dir == session_dir_ && scene_) {
@@ -409,10 +409,6 @@ void MainWindow::syncColourControls() {
   }
   colour_combo_->setCurrentIndex(indexOf(mode_));
   actions[indexOf(mode_)]->setChecked(true);
-}
-
-void MainWindow::syncProcessAction() {
-  syncStationActions();
 }
 
 void MainWindow::showError(const QString& message) {

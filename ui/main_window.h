@@ -167,7 +167,6 @@ class MainWindow : public QMainWindow {
   void buildMenusAndToolbar();
   void buildTraitDock();
   void syncColourControls();
-  void syncProcessAction();
   QString loadResults();
   void onProcessingEnded(const QString& dir, const QString& error);
   void highlightLeaf(int leaf_index);

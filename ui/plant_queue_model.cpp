@@ -14,8 +14,6 @@
 namespace phenoarm::ui {
 namespace {
 
-constexpr int kMaxIdLength = 64;  // the acquisition sequencer's limit on a session's plant id
-
 std::string trimmed(const std::string& s) {
   const auto first = s.find_first_not_of(" \t");
   if (first == std::string::npos) return {};
@@ -59,16 +57,8 @@ QString plantStatusText(PlantStatus status) {
 }
 
 bool isValidPlantId(const QString& id) {
-  if (id.isEmpty() || id.size() > kMaxIdLength || id == QLatin1String(".") ||
-      id == QLatin1String(".."))
-    return false;
-  return std::all_of(id.begin(), id.end(), [](QChar c) {
-    const char16_t u = c.unicode();
-    // ASCII only, as std::isalnum in the sequencer's C locale: a session folder name must
-    // survive every file system and the CSV export unchanged.
-    return (u >= u'a' && u <= u'z') || (u >= u'A' && u <= u'Z') || (u >= u'0' && u <= u'9') ||
-           u == u'.' || u == u'_' || u == u'-';
-  });
+  // UTF-8 bytes of a non-ASCII letter are not alphanumeric to the core rule, so they fail.
+  return core::isValidPlantId(id.toStdString());
 }
 
 core::Result<std::vector<QueuedPlant>> parsePlantQueueCsv(const std::string& text) {

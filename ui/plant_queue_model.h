@@ -32,8 +32,8 @@ struct QueuedPlant {
 };
 
 /// True when `id` can name a session folder: 1 to 64 ASCII letters, digits, '.', '_' or '-',
-/// and not "." or "..". The same rule the acquisition sequencer applies before it moves the
-/// arm (devices/acquisition/acquisition_sequencer.cpp), so a queue that loads can be scanned.
+/// and not "." or "..": core::isValidPlantId, which the acquisition sequencer applies before
+/// it moves the arm, so a queue that loads can be scanned.
 bool isValidPlantId(const QString& id);
 
 /// Parses a plant queue from CSV text (core::parseCsv): a header naming the columns, then

@@ -136,7 +136,7 @@ void StationWorker::scan(const ScanRequest& r) {
                       {"backend", "tcp"}};
 
   sim::MaizePlantParams plant;
-  plant.stage = static_cast<sim::GrowthStage>(2 + r.seed % 4);  // as `phenoarm-cli simulate`
+  plant.stage = sim::growthStageForSeed(r.seed);
   const devices::SimulatedStationWorld world =
       devices::buildSimulatedStationWorld(scene, plant, r.seed);
   request.truth = world.plant.truth;

@@ -119,7 +119,7 @@ int acquireFromCommandLine(int argc, char** argv, const char* command, std::file
 
   const sim::SceneParams scene = devices::acquisitionSceneParams();
   sim::MaizePlantParams plant_params;
-  plant_params.stage = static_cast<sim::GrowthStage>(2 + *seed % 4);  // as `simulate` draws it
+  plant_params.stage = sim::growthStageForSeed(static_cast<std::uint64_t>(*seed));
   if (auto text = args->value("stage")) {
     auto stage = sim::parseGrowthStage(*text);
     if (!stage) return bad(stage.error().message);

@@ -70,7 +70,7 @@ int runSimulateCommand(int argc, char** argv) {
   for (long long i = 0; i < *count; ++i) {
     const auto plant_seed = static_cast<std::uint64_t>(*seed + i);
     devices::sim::SimulatedSessionParams params;
-    params.plant.stage = fixed_stage.value_or(static_cast<devices::sim::GrowthStage>(2 + plant_seed % 4));
+    params.plant.stage = fixed_stage.value_or(devices::sim::growthStageForSeed(plant_seed));
     ConsoleProgress progress("plant " + std::to_string(i + 1) + "/" + std::to_string(*count));
     auto dir = devices::sim::simulateSession(params, plant_seed, *out, created, progress);
     progress.finish();

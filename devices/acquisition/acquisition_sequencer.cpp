@@ -41,14 +41,6 @@ bool isIsoUtc(const std::string& s) {
   return true;
 }
 
-bool isSafeId(const std::string& id) {
-  if (id.empty() || id.size() > 64 || id == "." || id == "..") return false;
-  for (char c : id)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-')
-      return false;
-  return true;
-}
-
 // The failures after which the driver has closed the connection and reconnects: a silent or
 // lost connection, or a reply it could not decode. A Timeout on a motion command leaves the
 // controller's state as unknown as a garbled reply does, and the retry sends the same checked
@@ -151,7 +143,7 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
   };
 
   // Everything that can be checked before the arm moves.
-  if (!isSafeId(request.plant.id))
+  if (!core::isValidPlantId(request.plant.id))
     return fail(makeError(ErrorCode::InvalidInput, "Plant id \"" + request.plant.id +
                                                        "\" cannot name a session: use 1 to 64 "
                                                        "letters, digits, '.', '_' or '-'."));

@@ -18,6 +18,11 @@ enum class GrowthStage { V2 = 2, V3 = 3, V4 = 4, V5 = 5 };
 /// Parses "V2".."V5" (case-insensitive).
 core::Result<GrowthStage> parseGrowthStage(const std::string& text);
 
+/// The stage the simulator gives plant `seed` when none is asked for: V2..V5 in turn.
+inline GrowthStage growthStageForSeed(std::uint64_t seed) {
+  return static_cast<GrowthStage>(2 + seed % 4);
+}
+
 /// What to generate. Ranges are drawn from the seed; defaults are realistic for V2..V5.
 struct MaizePlantParams {
   GrowthStage stage = GrowthStage::V4;
