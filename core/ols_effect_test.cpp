@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/ols_effect_test.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -124,7 +125,9 @@ Result<OlsFit> fitOls(const std::vector<double>& y, const std::vector<Regressor>
   const double tss = (yv.array() - yv.mean()).square().sum();
   fit.r_squared = tss > 0 ? 1.0 - fit.ssr / tss : kNaN;
   fit.adj_r_squared = 1.0 - static_cast<double>(n - 1) / fit.df_resid * (1.0 - fit.r_squared);
-  fit.f = fit.df_model > 0 ? ((tss - fit.ssr) / fit.df_model) / mse : kNaN;
+  // Rounding can leave ssr a hair above tss when y is (nearly) constant: F is never negative.
+  const double explained = std::max(0.0, tss - fit.ssr);
+  fit.f = fit.df_model > 0 ? (explained / fit.df_model) / mse : kNaN;
   fit.f_p = fit.df_model > 0 ? upperF(fit.f, fit.df_model, fit.df_resid) : kNaN;
 
   const boost::math::students_t t_dist(fit.df_resid);

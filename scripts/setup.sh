@@ -7,7 +7,7 @@ packages=(
   # build
   cmake g++ ninja-build pkg-config
   # libraries (see docs/ and ../shared/docs/qt6-vtk-pcl-on-debian12.md)
-  qt6-base-dev libqt6opengl6-dev libvtk9-dev libpcl-dev libopencv-dev
+  qt6-base-dev libqt6opengl6-dev qt6-charts-dev libvtk9-dev libpcl-dev libopencv-dev
   libeigen3-dev libboost-dev nlohmann-json3-dev libgtest-dev
   # the trait database (core/trait_store.cpp)
   libsqlite3-dev
@@ -19,6 +19,8 @@ packages=(
   python3-statsmodels
   # headless GUI runs and screenshots
   xvfb xauth libgl1-mesa-dri xdotool imagemagick
+  # the batch report test renders the PDF to PNG and reads its text (pdftoppm, pdftotext)
+  poppler-utils
   # the Open3D comparison in bench-pipeline (bench/open3d_thesis.py)
   python3-open3d
 )

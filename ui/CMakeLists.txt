@@ -4,7 +4,7 @@ set(CMAKE_AUTOMOC ON)
 file(GLOB ui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 add_library(phenoarm_ui STATIC ${ui_sources})
 target_link_libraries(phenoarm_ui
-  PUBLIC phenoarm_calibration phenoarm_core phenoarm_devices Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets ${VTK_LIBRARIES}
+  PUBLIC phenoarm_calibration phenoarm_core phenoarm_devices Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts ${VTK_LIBRARIES}
   PRIVATE phenoarm_warnings)
 # The demo plant queue of the simulation mode (ui/simulation_mode.cpp).
 qt_add_resources(phenoarm_ui "demo_queue" PREFIX "/phenoarm" BASE ${PROJECT_SOURCE_DIR}/resources

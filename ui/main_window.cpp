@@ -133,6 +133,10 @@ void MainWindow::buildMenusAndToolbar() {
   QAction* export_traits = file->addAction(tr("&Export traits..."), this, &MainWindow::exportTraits);
   export_traits->setObjectName(QStringLiteral("export_traits"));
   export_traits->setStatusTip(tr("Write the trait table of a batch, plant or date range to CSV."));
+  QAction* history = file->addAction(tr("Growth &history and statistics..."), this, &MainWindow::showHistory);
+  history->setObjectName(QStringLiteral("growth_history"));
+  history->setStatusTip(tr("Plot each plant's traits over the days, the batch statistics and the infection "
+                           "effect test; save the batch report."));
   file->addSeparator();
   QAction* settings = file->addAction(tr("&Settings..."), this, &MainWindow::editSettings);
   settings->setObjectName(QStringLiteral("settings"));

@@ -146,6 +146,7 @@ class MainWindow : public QMainWindow {
   void stopStation();
   /// Opens the trait export dialog on the trait database.
   void exportTraits();
+  void showHistory();
   /// Opens the settings dialog; on OK saves (QSettings), applies and, when asked,
   /// reprocesses the session shown with the new pipeline parameters.
   void editSettings();

@@ -25,6 +25,7 @@
 #include "ui/session_processor.h"
 #include "ui/station_controller.h"
 #include "ui/settings_dialog.h"
+#include "ui/history_dialog.h"
 #include "ui/trait_export_dialog.h"
 #include "ui/trait_panel.h"
 
@@ -181,6 +182,13 @@ void MainWindow::computeParameters() {
 void MainWindow::exportTraits() {
   TraitExportDialog dialog(workflow_->databasePath(), this);
   if (dialog.exec() == QDialog::Accepted) statusBar()->showMessage(dialog.outcome());
+}
+
+void MainWindow::showHistory() {
+  // Modeless: the technician keeps scanning while looking at the plots.
+  auto* dialog = new HistoryDialog(workflow_->databasePath(), this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  dialog->show();
 }
 
 bool MainWindow::applySettings(const StationSettings& settings) {

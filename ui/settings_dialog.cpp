@@ -218,6 +218,10 @@ QWidget* SettingsDialog::buildDevicesTab() {
     edit->setPlaceholderText(tr("default: %1").arg(path));
     edit->setToolTip(tr("Empty: %1").arg(path));
   }
+  // Several stations share one database through a PostgreSQL server (core::TraitStore).
+  trait_database_->setToolTip(trait_database_->toolTip() +
+                              tr("\nA file is an SQLite database; postgresql://user:password@host:5432/db "
+                                 "names a PostgreSQL server shared by several stations."));
   auto* storage_form = new QFormLayout(storage);
   storage_form->addRow(tr("Sessions folder"), sessions_row);
   storage_form->addRow(tr("Trait database"), database_row);

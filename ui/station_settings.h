@@ -54,7 +54,7 @@ struct StationSettings {
 
   // Storage; empty = the built-in defaults beside core::defaultTraitDatabasePath().
   QString sessions_folder;  ///< where scans are written (created when missing)
-  QString trait_database;   ///< the SQLite trait database file
+  QString trait_database;   ///< the SQLite trait database file, or a postgresql:// server URI
 
   // Calibration.
   /// A phenoarm.calibration/1 file (calib::readCalibrationFile); empty = the thesis's

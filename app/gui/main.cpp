@@ -15,6 +15,7 @@
 
 #include "ui/connection_panel.h"
 #include "ui/main_window.h"
+#include "ui/plant_queue_file.h"
 #include "ui/plant_queue_model.h"
 #include "ui/plant_queue_panel.h"
 #include "ui/scan_workflow.h"
@@ -31,6 +32,21 @@ bool displayAvailable() {
   if (!platform.isEmpty() && !platform.startsWith("xcb"))
     return true;  // the user chose; Qt reports
   return !qEnvironmentVariableIsEmpty("DISPLAY");
+}
+
+// Restores the queue saved by the last run and saves every change to it from now on.
+void keepPlantQueue(phenoarm::ui::MainWindow& window) {
+  using namespace phenoarm::ui;
+  auto path = defaultPlantQueuePath();
+  if (!path) {
+    window.showWarning(QString::fromStdString(path.error().message));
+    return;
+  }
+  PlantQueueModel* model = window.queuePanel()->model();
+  const auto restored = restorePlantQueue(*model, *path);
+  if (!restored) window.showWarning(QString::fromStdString(restored.error().message));
+  auto* autosave = new PlantQueueAutosave(*model, *path, &window);
+  QObject::connect(autosave, &PlantQueueAutosave::saveFailed, &window, &MainWindow::showWarning);
 }
 
 }  // namespace
@@ -104,6 +120,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     simulation = std::move(*started);
+  } else {
+    // The day's queue survives a closed window or a crash; a demo never touches it.
+    keepPlantQueue(window);
   }
   if (!sessions.isEmpty()) {
     // One session needs no list to switch between; the dock stays in the View menu.

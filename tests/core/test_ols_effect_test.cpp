@@ -191,6 +191,19 @@ TEST(OlsEffectTest, AllHealthyCannotEstimateTheInfectedEffect) {
   EXPECT_NE(fit.error().message.find("infected effect cannot be estimated"), std::string::npos);
 }
 
+TEST(OlsEffectTest, AConstantTraitFitsWithoutANegativeF) {
+  // Every plant 300 mm: nothing to explain. Rounding once left ssr above the total sum of
+  // squares, a negative F, and Boost threw on it.
+  std::vector<EffectObservation> obs;
+  for (int plant = 0; plant < 8; ++plant)
+    for (int day = 0; day < 4; ++day) obs.push_back({"o", 300.0, 2.0 * day, plant % 2 == 1});
+  auto fit = testInfectionEffect(obs);
+  ASSERT_TRUE(fit.ok()) << fit.error().message;
+  EXPECT_FALSE(fit->f < 0);
+  for (const auto& e : fit->effects) EXPECT_FALSE(e.f < 0) << e.name;
+  EXPECT_NEAR(fit->coefficients[2].estimate, 0.0, 1e-9);
+}
+
 TEST(OlsEffectTest, OneSamplingDayCannotEstimateGrowth) {
   auto obs = syntheticGrowth({}, 7);
   for (auto& o : obs) o.days = 3;

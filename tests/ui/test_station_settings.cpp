@@ -466,6 +466,14 @@ class ScopedDataHome {
   bool had_;
 };
 
+TEST(StationSettings, APostgresServerIsATraitDatabase) {
+  // Several stations, one database: the URI goes to core::TraitStore::open unchanged.
+  StationSettings s;
+  s.trait_database = QStringLiteral("postgresql://phenoarm@db.lab:5432/traits");
+  EXPECT_TRUE(validate(s).isEmpty()) << validate(s).join('\n').toStdString();
+  EXPECT_EQ(effectiveTraitDatabase(s), s.trait_database);
+}
+
 TEST(StationSettings, EmptyStoragePathsMeanTheDefaultsBesideTheTraitDatabase) {
   const ScopedDataHome home;
   StationSettings s;

@@ -2,6 +2,8 @@
 // The station workflow through the real window under Xvfb: the simulation mode's queue scanned
 // with the buttons, the table against traits.json, the database export parsed back, Cancel
 // mid-scan and Stop during motion.
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -38,6 +40,13 @@
 
 namespace phenoarm::ui {
 namespace {
+
+/// CPU time this thread has used, in ms.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
 
 namespace fs = std::filesystem;
 
@@ -229,15 +238,24 @@ TEST_F(StationWindowTest, EventLoopStaysResponsiveDuringARealSpeedScan) {
   qint64 last = -1;
   qint64 worst = 0;
   qint64 worst_at = 0;
+  // The GUI thread's own CPU time across the worst gap: near the gap, the GUI thread was
+  // working; far below it, it was waiting for the CPU or the X server.
+  double last_cpu_ms = 0;
+  double worst_cpu_ms = 0;
+  double busiest_ms = 0;  // the GUI thread's longest own work between two ticks
   QTimer tick;
   tick.setInterval(10);
   QObject::connect(&tick, &QTimer::timeout, [&] {
     const qint64 now = clock.elapsed();
+    const double cpu_ms = threadCpuMs();
     if (last >= 0 && now - last > worst) {
       worst = now - last;
       worst_at = now;
+      worst_cpu_ms = cpu_ms - last_cpu_ms;
     }
+    if (last >= 0) busiest_ms = std::max(busiest_ms, cpu_ms - last_cpu_ms);
     last = now;
+    last_cpu_ms = cpu_ms;
   });
   // When the steps ended, to tell which one the worst gap follows.
   qint64 acquired_at = -1, computed_at = -1;
@@ -247,10 +265,11 @@ TEST_F(StationWindowTest, EventLoopStaysResponsiveDuringARealSpeedScan) {
   tick.start();
   EXPECT_EQ(runToEnd(window_->scanAction(), 120000), "");
   tick.stop();
-  std::printf("event loop during a real-speed scan (%lld ms): worst gap %lld ms ending at %lld ms "
+  std::printf("event loop during a real-speed scan (%lld ms): worst gap %lld ms ending at %lld ms, "
+              "GUI thread busy %.1f ms of it; the GUI thread's longest own work between two ticks %.1f ms "
               "(session acquired at %lld ms, parameters computed at %lld ms)\n",
               static_cast<long long>(clock.elapsed()), static_cast<long long>(worst),
-              static_cast<long long>(worst_at), static_cast<long long>(acquired_at),
+              static_cast<long long>(worst_at), worst_cpu_ms, busiest_ms, static_cast<long long>(acquired_at),
               static_cast<long long>(computed_at));
   // Moves last seconds at real speed: a gap of a second means the GUI waited on a device.
   // (The 100 ms target is measured and printed, not asserted: Xvfb's software renderer on a
