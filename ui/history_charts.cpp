@@ -187,6 +187,9 @@ QChart* histogramChart(const std::vector<core::GroupStatistics>& groups, const Q
   y->setTitleText(QStringLiteral("Count"));
   y->setRange(0, static_cast<double>(tallest) + 1);
   y->setLabelFormat(QStringLiteral("%.0f"));
+  // Whole counts on the grid lines.
+  if (tallest < 10) y->setTickCount(static_cast<int>(tallest) + 2);
+  else y->applyNiceNumbers();
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   series->attachAxis(x);

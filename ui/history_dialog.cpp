@@ -82,6 +82,7 @@ HistoryDialog::HistoryDialog(const QString& database, QWidget* parent) : QDialog
   statistics_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   effect_ = new QPlainTextEdit;
   effect_->setReadOnly(true);
+  effect_->setLineWrapMode(QPlainTextEdit::NoWrap);  // a table: wrapping breaks its columns
   effect_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
   auto* stats_row = new QHBoxLayout;
   stats_row->addWidget(new QLabel(tr("Trait:")));
@@ -93,8 +94,8 @@ HistoryDialog::HistoryDialog(const QString& database, QWidget* parent) : QDialog
   stats_charts->addWidget(box_view_);
   stats_charts->addWidget(histogram_view_);
   auto* stats_bottom = new QHBoxLayout;
-  stats_bottom->addWidget(statistics_, 3);
-  stats_bottom->addWidget(effect_, 2);
+  stats_bottom->addWidget(statistics_, 2);
+  stats_bottom->addWidget(effect_, 3);
   auto* stats_layout = new QVBoxLayout(stats_tab);
   stats_layout->addLayout(stats_row);
   stats_layout->addLayout(stats_charts, 3);
