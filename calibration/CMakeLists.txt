@@ -5,5 +5,7 @@ file(GLOB calib_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(calib_sources)
   add_library(phenoarm_calibration STATIC ${calib_sources})
   target_include_directories(phenoarm_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(phenoarm_calibration PUBLIC phenoarm_core ${OpenCV_LIBS} PRIVATE phenoarm_warnings)
+  # phenoarm_devices: the calibration run (calibration_session) drives the arm and the simulated
+  # sensors; devices never links calibration, so there is no cycle.
+  target_link_libraries(phenoarm_calibration PUBLIC phenoarm_devices phenoarm_core ${OpenCV_LIBS} PRIVATE phenoarm_warnings)
 endif()

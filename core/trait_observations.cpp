@@ -198,12 +198,16 @@ Result<TraitObservations> traitObservations(const std::vector<std::vector<std::s
                              "', not a call (positive/negative, infected/healthy, 1/0) "
                              "nor not_run");
       }
-      diagnosis[row[col["session_id"]]] = *call;
+      // The plant row holds the session's call; a leaf row's (phenoarm-cli export writes
+      // each imaged leaf's own) must not overwrite it.
+      if (row[col["level"]] == "plant") diagnosis[row[col["session_id"]]] = *call;
     }
   }
 
   TraitObservations out;
-  out.infection_source = labels ? "labels" : diag_col >= 0 ? "diagnosis column" : "";
+  // A diagnosis column without a single call (every export has one; undiagnosed sessions say
+  // not_run) is no source: the caller should ask for labels, not run a test on nothing.
+  out.infection_source = labels ? "labels" : !diagnosis.empty() ? "diagnosis column" : "";
   for (std::size_t r = 1; r < table.size(); ++r) {
     const auto& row = table[r];
     if (row[col["level"]] != trait.level) continue;

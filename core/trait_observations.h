@@ -53,7 +53,9 @@ struct TraitObservations {
   std::vector<TraitObservation> rows;  ///< every row of the selected level, missing ones too
   std::size_t missing = 0;             ///< rows whose trait cell is empty
   std::size_t unlabelled = 0;          ///< rows with a value but no infection status
-  std::string infection_source;        ///< "labels", "diagnosis column" or "" (none)
+  /// "labels", "diagnosis column" (it holds at least one positive or negative call on a plant
+  /// row) or "" (none)
+  std::string infection_source;
 };
 
 /// Parses a labels CSV with a header naming at least `plant_id` and `infected` columns (any
@@ -67,8 +69,8 @@ Result<InfectionLabels> parseInfectionLabels(const std::string& csv_text,
 /// The selected trait's rows of a tidy trait table (`table` = parseCsv() output, header first,
 /// as `phenoarm-cli export` writes it). Infection status from `labels` when given (keyed by
 /// plant id), else from a `diagnosis`, `diagnosis_call` or `infected` column when the table has
-/// one (a session's call applies to all its rows; "not_run", "uncertain" and empty mean
-/// unknown), else unknown. Fails with InvalidInput naming the line and column for a missing
+/// one (the call on a session's plant row applies to all its rows; leaf rows' calls are
+/// checked but not used; "not_run", "uncertain" and empty mean unknown), else unknown. Fails with InvalidInput naming the line and column for a missing
 /// required column, a row of the wrong width, a trait cell that is not a number, or a day
 /// that cannot be read.
 Result<TraitObservations> traitObservations(

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,13 +11,16 @@
 #include "core/session.h"
 #include "core/traits_io.h"
 
-struct sqlite3;
-
 namespace phenoarm::core {
 
-/// Version of the trait database schema this code writes (`PRAGMA user_version`); files with
-/// a newer version are refused, older ones would be migrated on open (none exist yet).
-inline constexpr int kTraitStoreSchemaVersion = 1;
+class TraitStoreBackend;
+
+/// Version of the trait database schema this code writes (SQLite: `PRAGMA user_version`;
+/// PostgreSQL: the phenoarm_trait_store table); databases with a newer version are refused,
+/// older ones are migrated on open, in one transaction, keeping every row. Version 2 added
+/// the diagnosis columns; sessions stored by version 1 export empty diagnosis cells until
+/// imported again.
+inline constexpr int kTraitStoreSchemaVersion = 2;
 
 /// Which stored sessions an export covers; every field is optional and an empty selection is
 /// every session. Dates are YYYY-MM-DD and compare with the date part of the session's
@@ -37,34 +41,43 @@ enum class ImportOutcome {
 /// True when `text` is a calendar date written YYYY-MM-DD (month 1-12, day valid for the month).
 bool isIsoDate(const std::string& text);
 
+/// True when `location` names a PostgreSQL server rather than a file: a libpq connection URI,
+/// `postgresql://[user[:password]@][host][:port][/database][?param=value...]` or `postgres://...`.
+bool isPostgresLocation(const std::string& location);
+
 /// The database the GUI and `phenoarm-cli db` share when none is named:
 /// `$XDG_DATA_HOME/phenoarm/traits.sqlite`, else `~/.local/share/phenoarm/traits.sqlite`.
 /// Creates the folder. Fails with NotFound when neither XDG_DATA_HOME (absolute) nor HOME is
 /// set, and with Io when the folder cannot be created.
 Result<std::filesystem::path> defaultTraitDatabasePath();
 
-/// The SQLite trait database: batches, plants, sessions, plant traits and leaf traits.
-/// Values are stored in typed columns in the program's units (metres, radians) exactly as
-/// results/traits.json reads back, so an export reproduces the cells of core::traitTableRows
-/// bit for bit. Every write is one transaction: a crash leaves the file as it was before the
-/// write or after it, never between. Not thread-safe: one object per thread; several
-/// processes may share a file (writers wait up to a few seconds for each other).
+/// The trait database: batches, plants, sessions, plant traits and leaf traits, in an SQLite
+/// file (one station) or on a PostgreSQL server (several stations, one database), the same
+/// tables in both. Values are stored in typed columns in the program's units (metres,
+/// radians) exactly as results/traits.json reads back, so an export reproduces the cells of
+/// core::traitTableRows bit for bit, whichever the backend. Every write is one transaction: a
+/// crash leaves the database as it was before the write or after it, never between. Not
+/// thread-safe: one object per thread; several processes or stations may share a database
+/// (writers wait up to a few seconds for each other).
 class TraitStore {
  public:
-  TraitStore() = default;
+  TraitStore();
   ~TraitStore();
   TraitStore(TraitStore&& other) noexcept;
   TraitStore& operator=(TraitStore&& other) noexcept;
   TraitStore(const TraitStore&) = delete;
   TraitStore& operator=(const TraitStore&) = delete;
 
-  /// Opens (creating it and its folder when missing) the database at `path`, and creates the
-  /// schema in a new or empty file. Fails with InvalidInput when the file is not an SQLite
-  /// database or is one that another program made, Unsupported when a newer phenoarm wrote it,
-  /// and Io when it cannot be opened; the message names the file and what to do.
+  /// Opens the database at `path`: a file (created with its folder when missing), or, when
+  /// isPostgresLocation(path), a database on a PostgreSQL server (which must exist). Creates
+  /// the schema in a new or empty database and migrates one of an older schema version. Fails with InvalidInput when the file or database
+  /// is not a phenoarm trait database (another program's, or no SQLite file at all) or the URI
+  /// is malformed, Unsupported when a newer phenoarm wrote it, and Io when it cannot be opened
+  /// or the server cannot be reached; the message names the file or server (never the
+  /// password) and what to do.
   static Result<TraitStore> open(const std::filesystem::path& path);
 
-  /// The file this store was opened on.
+  /// The file this store was opened on; for a PostgreSQL store its URI without the password.
   const std::filesystem::path& path() const { return path_; }
 
   /// Records a processed session: reads `<dir>/session.json` and `<dir>/results/traits.json`
@@ -88,10 +101,9 @@ class TraitStore {
   Result<long long> sessionCount() const;
 
  private:
-  explicit TraitStore(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
-  void close();
+  TraitStore(std::unique_ptr<TraitStoreBackend> backend, std::filesystem::path path);
 
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<TraitStoreBackend> backend_;
   std::filesystem::path path_;
 };
 

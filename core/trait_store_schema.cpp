@@ -46,7 +46,9 @@ CREATE TABLE plant_traits (
   soil_height_m REAL NOT NULL,
   points_raw INTEGER NOT NULL,
   points_kept INTEGER NOT NULL,
-  warnings_json TEXT NOT NULL
+  warnings_json TEXT NOT NULL,
+  diagnosis_call TEXT,
+  infected_probability REAL
 ) STRICT;
 CREATE TABLE leaf_traits (
   session_key INTEGER NOT NULL REFERENCES sessions(session_key) ON DELETE CASCADE,
@@ -59,8 +61,20 @@ CREATE TABLE leaf_traits (
   azimuth_rad REAL,
   points INTEGER NOT NULL,
   whorl INTEGER NOT NULL,
+  diagnosis_call TEXT,
+  infected_probability REAL,
   PRIMARY KEY (session_key, position)
 ) STRICT;
+)sql";
+
+// Schema 1 -> 2: the diagnosis columns (NULL in a row stored before them: an unknown call,
+// exported as an empty cell, until the session is imported again). ADD COLUMN appends, so
+// the columns of a migrated table are in the order kSchemaSql creates them.
+constexpr const char* kMigrateTo2Sql = R"sql(
+ALTER TABLE plant_traits ADD COLUMN diagnosis_call TEXT;
+ALTER TABLE plant_traits ADD COLUMN infected_probability REAL;
+ALTER TABLE leaf_traits ADD COLUMN diagnosis_call TEXT;
+ALTER TABLE leaf_traits ADD COLUMN infected_probability REAL;
 )sql";
 
 /// Runs a one-value query (a PRAGMA, a count) into `out`; returns SQLite's code.
@@ -122,18 +136,28 @@ Status prepareTraitStoreSchema(sqlite3* db, const std::filesystem::path& file) {
   }
   if (version == kTraitStoreSchemaVersion) return Ok{};
 
-  // A new file: create the schema unless another process did so since the check above.
+  // A new file: create the schema; an older one: migrate it, keeping every row. Both in one
+  // transaction, re-reading the version inside it in case another process did so meanwhile.
   sqlite::Transaction tx(db);
   if (tx.begin() != SQLITE_OK) return traitStoreError(db, file, "start creating the schema");
   if (queryInt(db, "PRAGMA user_version", version) != SQLITE_OK)
     return traitStoreError(db, file, "read the schema");
+  const std::string set_version =
+      "PRAGMA user_version=" + std::to_string(kTraitStoreSchemaVersion) + ";";
   if (version == 0) {
     const std::string pragmas =
-        "PRAGMA application_id=" + std::to_string(kTraitStoreApplicationId) +
-        "; PRAGMA user_version=" + std::to_string(kTraitStoreSchemaVersion) + ";";
+        "PRAGMA application_id=" + std::to_string(kTraitStoreApplicationId) + "; " + set_version;
     if (sqlite3_exec(db, kSchemaSql, nullptr, nullptr, nullptr) != SQLITE_OK ||
         sqlite3_exec(db, pragmas.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) {
       return traitStoreError(db, file, "create the schema");
+    }
+  } else if (version < kTraitStoreSchemaVersion) {
+    const std::string doing = "migrate the schema from version " + std::to_string(version) +
+                              " to " + std::to_string(kTraitStoreSchemaVersion) +
+                              " (the file is unchanged; check that it is writable)";
+    if (sqlite3_exec(db, kMigrateTo2Sql, nullptr, nullptr, nullptr) != SQLITE_OK ||
+        sqlite3_exec(db, set_version.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) {
+      return traitStoreError(db, file, doing);
     }
   }
   if (tx.commit() != SQLITE_OK) return traitStoreError(db, file, "create the schema");

@@ -8,6 +8,9 @@
 namespace phenoarm::core {
 namespace {
 
+// Probabilities to 0.001: finer than any model's calibration.
+constexpr int kProbabilityDecimals = 3;
+
 std::string number(const std::optional<double>& value, double factor, int decimals) {
   if (!value) return "";
   char text[64];
@@ -32,7 +35,9 @@ const std::vector<std::string>& traitTableColumns() {
       "session_id",      "plant_id",         "batch",           "treatment",         "days_after_inoculation",
       "created_utc",     "level",            "leaf_index",      "leaf_count",        "stem_height_mm",
       "plant_height_mm", "stem_diameter_mm", "leaf_length_mm",  "leaf_width_mm",     "leaf_area_mm2",
-      "leaf_inclination_deg", "leaf_azimuth_deg", "leaf_points"};
+      "leaf_inclination_deg", "leaf_azimuth_deg", "leaf_points",
+      // Appended after the traits, so readers that take columns by position keep working.
+      "diagnosis_call",  "infected_probability"};
   return columns;
 }
 
@@ -43,12 +48,16 @@ std::vector<std::vector<std::string>> traitTableRows(const SessionManifest& m, c
   std::vector<std::vector<std::string>> rows;
   rows.push_back({m.id, p.id, p.batch, p.treatment, dai, m.created, "plant", "", std::to_string(t.leaf_count),
                   number(t.stem_height_m, kMmPerM, 1), number(t.plant_height_m, kMmPerM, 1),
-                  number(t.stem_diameter_m, kMmPerM, 2), "", "", "", "", "", ""});
+                  number(t.stem_diameter_m, kMmPerM, 2), "", "", "", "", "", "", doc.diagnosis.call,
+                  number(doc.diagnosis.infected_probability, 1, kProbabilityDecimals)});
   for (const LeafTraits& leaf : t.leaves) {
+    const TraitsLeafDiagnosis* diagnosed = leafDiagnosis(doc.diagnosis, leaf.index);
     rows.push_back({m.id, p.id, p.batch, p.treatment, dai, m.created, "leaf", std::to_string(leaf.index), "", "", "",
                     "", number(leaf.length_m, kMmPerM, 1), number(leaf.width_m, kMmPerM, 1),
                     number(leaf.area_m2, kMm2PerM2, 0), number(leaf.inclination_rad, kDegPerRad, 1),
-                    number(leaf.azimuth_rad, kDegPerRad, 1), std::to_string(leaf.points)});
+                    number(leaf.azimuth_rad, kDegPerRad, 1), std::to_string(leaf.points),
+                    diagnosed ? diagnosed->call : "",
+                    number(diagnosed ? diagnosed->probability : std::nullopt, 1, kProbabilityDecimals)});
   }
   return rows;
 }

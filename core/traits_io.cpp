@@ -69,7 +69,73 @@ LeafTraits leafFromJson(JsonReader& in, const json& j, const std::string& p) {
   return leaf;
 }
 
+// The block as core/session_diagnosis.cpp writes it; an undiagnosed session's as before
+// diagnoses existed, so unprocessed readers see no change.
+ordered_json diagnosisToJson(const TraitsDiagnosis& d) {
+  ordered_json j{{"infected_probability", d.infected_probability ? ordered_json(*d.infected_probability)
+                                                                  : ordered_json(nullptr)},
+                 {"call", d.call},
+                 {"per_leaf", ordered_json::array()}};
+  if (d.per_leaf.empty() && !d.infected_probability) return j;
+  std::size_t diagnosed = 0;
+  for (const TraitsLeafDiagnosis& l : d.per_leaf) {
+    ordered_json e;
+    e["leaf_index"] = l.leaf_index ? ordered_json(*l.leaf_index) : ordered_json(nullptr);
+    e["file"] = l.file;
+    e["probability"] = l.probability ? ordered_json(*l.probability) : ordered_json(nullptr);
+    if (l.probability) {
+      e["call"] = l.call;
+      ++diagnosed;
+    } else {
+      e["error"] = l.error;
+    }
+    j["per_leaf"].push_back(e);
+  }
+  j["leaves_diagnosed"] = diagnosed;
+  return j;
+}
+
+bool isPlantCall(const std::string& call) {
+  return call == "positive" || call == "negative" || call == "uncertain" || call == "not_run";
+}
+
+TraitsDiagnosis diagnosisFromJson(JsonReader& in, const json& j) {
+  const std::string p = "diagnosis";
+  TraitsDiagnosis d;
+  if (in.member(j, p, "call") != nullptr) d.call = in.string(j, p, "call");
+  if (!isPlantCall(d.call))
+    in.fail(p + ".call", "'" + d.call +
+                             "' is not positive, negative, uncertain or not_run; run "
+                             "'phenoarm-cli diagnose' on the session again");
+  if (in.member(j, p, "infected_probability") != nullptr)
+    d.infected_probability = in.number(j, p, "infected_probability");
+  const json& per_leaf = in.array(j, p, "per_leaf");
+  for (std::size_t i = 0; i < per_leaf.size(); ++i) {
+    const std::string lp = JsonReader::at(p + ".per_leaf", i);
+    const json& e = per_leaf[i];
+    if (!e.is_object()) {
+      in.fail(lp, "expected an object, found " + std::string(e.type_name()));
+      break;
+    }
+    TraitsLeafDiagnosis leaf;
+    leaf.leaf_index = in.integer(e, lp, "leaf_index");
+    leaf.file = in.string(e, lp, "file");
+    if (in.member(e, lp, "probability") != nullptr) leaf.probability = in.number(e, lp, "probability");
+    leaf.call = in.string(e, lp, "call");
+    leaf.error = in.string(e, lp, "error");
+    d.per_leaf.push_back(std::move(leaf));
+  }
+  return d;
+}
+
 }  // namespace
+
+const TraitsLeafDiagnosis* leafDiagnosis(const TraitsDiagnosis& d, int leaf_index) {
+  for (const TraitsLeafDiagnosis& l : d.per_leaf) {
+    if (l.leaf_index == leaf_index && l.probability) return &l;
+  }
+  return nullptr;
+}
 
 std::string serializeTraits(const TraitsDocument& doc) {
   const PlantTraits& t = doc.traits;
@@ -87,7 +153,7 @@ std::string serializeTraits(const TraitsDocument& doc) {
   ordered_json leaves = ordered_json::array();
   for (const LeafTraits& leaf : t.leaves) leaves.push_back(leafToJson(leaf));
   j["leaves"] = leaves;
-  j["diagnosis"] = ordered_json{{"infected_probability", nullptr}, {"call", "not_run"}, {"per_leaf", ordered_json::array()}};
+  j["diagnosis"] = diagnosisToJson(doc.diagnosis);
   j["quality"] = ordered_json{{"points_raw", doc.points_raw}, {"points_kept", doc.points_kept}, {"warnings", t.warnings}};
   ordered_json timing = ordered_json::object();
   for (const auto& [stage, ms] : doc.timing_ms) timing[stage] = ms;
@@ -116,6 +182,7 @@ Result<TraitsDocument> parseTraits(const std::string& text, const std::string& o
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     doc.traits.leaves.push_back(leafFromJson(in, leaves[i], JsonReader::at("leaves", i)));
   }
+  doc.diagnosis = diagnosisFromJson(in, in.object(j, "", "diagnosis"));
   const json& quality = in.object(j, "", "quality");
   doc.points_raw = static_cast<std::size_t>(in.number(quality, "quality", "points_raw"));
   doc.points_kept = static_cast<std::size_t>(in.number(quality, "quality", "points_kept"));

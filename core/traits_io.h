@@ -3,7 +3,9 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +17,31 @@ namespace phenoarm::core {
 /// Schema string of results/traits.json.
 inline constexpr const char* kTraitsSchema = "phenoarm.traits/1";
 
+/// One leaf image's entry of the "diagnosis" block's per_leaf list
+/// (core/session_diagnosis.h writes it).
+struct TraitsLeafDiagnosis {
+  std::optional<int> leaf_index;      ///< the leaf imaged; empty when the image names none
+  std::string file;                   ///< the image, relative to the session
+  std::optional<double> probability;  ///< of infection; empty when the image was not diagnosed
+  std::string call;                   ///< "positive", "negative" or "uncertain"; "" when not diagnosed
+  std::string error;                  ///< why not diagnosed
+};
+
+/// The "diagnosis" block of traits.json.
+struct TraitsDiagnosis {
+  /// "positive", "negative", "uncertain", or "not_run" when the session has not been
+  /// diagnosed. "" only in documents rebuilt from a trait database that predates diagnoses
+  /// (unknown, not "not run").
+  std::string call = "not_run";
+  std::optional<double> infected_probability;  ///< the plant's; empty when not diagnosed
+  std::vector<TraitsLeafDiagnosis> per_leaf;
+};
+
+/// The per_leaf entry that diagnosed leaf `leaf_index`: the first with that index and a
+/// probability (several images of one leaf are combined in the plant's call only); nullptr
+/// when no image of the leaf was diagnosed.
+const TraitsLeafDiagnosis* leafDiagnosis(const TraitsDiagnosis& diagnosis, int leaf_index);
+
 /// Everything results/traits.json holds.
 struct TraitsDocument {
   std::string session_id;
@@ -25,13 +52,15 @@ struct TraitsDocument {
   std::size_t points_raw = 0;
   std::size_t points_kept = 0;
   std::map<std::string, double> timing_ms;  ///< per stage, plus "total"
+  TraitsDiagnosis diagnosis;                ///< "not_run" until 'phenoarm-cli diagnose' ran
 };
 
 /// traits.json text: lengths in mm, areas in mm2, angles in deg; unmeasured traits null.
 /// The diagnosis block says "not_run" until a diagnosis exists.
 std::string serializeTraits(const TraitsDocument& doc);
 
-/// Parses traits.json; `origin` names the file in error messages.
+/// Parses traits.json; `origin` names the file in error messages. A file without a diagnosis
+/// block reads as "not_run".
 Result<TraitsDocument> parseTraits(const std::string& text, const std::string& origin);
 
 /// Reads `<session>/results/traits.json`.

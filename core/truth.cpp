@@ -50,6 +50,7 @@ std::string serializeTruth(const PlantTruth& truth) {
                         {"plant_height_mm", truth.plant_height_m * kMmPerM},
                         {"stem_diameter_mm", truth.stem_diameter_m * kMmPerM}};
   plant["infected"] = truth.infected ? ordered_json(*truth.infected) : ordered_json(nullptr);
+  if (truth.infection_severity) plant["infection_severity"] = *truth.infection_severity;
   j["plant"] = plant;
   ordered_json leaves = ordered_json::array();
   for (const LeafTruth& leaf : truth.leaves) {
@@ -85,6 +86,8 @@ Result<PlantTruth> parseTruth(const std::string& text, const std::string& origin
   truth.plant_height_m = in.number(plant, "plant", "plant_height_mm", true) / kMmPerM;
   truth.stem_diameter_m = in.number(plant, "plant", "stem_diameter_mm", true) / kMmPerM;
   truth.infected = in.boolean(plant, "plant", "infected");
+  if (in.member(plant, "plant", "infection_severity") != nullptr)
+    truth.infection_severity = in.number(plant, "plant", "infection_severity");
   const json& leaves = in.array(j, "", "leaves", true);
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     truth.leaves.push_back(readLeaf(in, leaves[i], JsonReader::at("leaves", i)));

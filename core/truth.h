@@ -34,6 +34,9 @@ struct PlantTruth {
   double plant_height_m = 0;  ///< soil surface to the highest point of the plant
   double stem_diameter_m = 0;
   std::optional<bool> infected;
+  /// 0..1, how strong the simulated mosaic symptoms are (extra key "infection_severity" of
+  /// "plant", written when set): what the simulated DSLR renders on an infected plant's leaves.
+  std::optional<double> infection_severity;
   std::vector<LeafTruth> leaves;
 };
 

@@ -9,8 +9,9 @@ packages=(
   # libraries (see docs/ and ../shared/docs/qt6-vtk-pcl-on-debian12.md)
   qt6-base-dev libqt6opengl6-dev qt6-charts-dev libvtk9-dev libpcl-dev libopencv-dev
   libeigen3-dev libboost-dev nlohmann-json3-dev libgtest-dev
-  # the trait database (core/trait_store.cpp)
-  libsqlite3-dev
+  # the trait database (core/trait_store.cpp): SQLite, and PostgreSQL (core/pg_connection.cpp;
+  # the server for its tests, tests/core/postgres_fixture.sh)
+  libsqlite3-dev libpq-dev postgresql
   # the real DSLR backend (devices/dslr/gphoto2_dslr.cpp)
   libgphoto2-dev
   # GLCM reference tests and bench (scikit-image's graycomatrix/graycoprops)

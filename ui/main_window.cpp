@@ -138,6 +138,9 @@ void MainWindow::buildMenusAndToolbar() {
   history->setStatusTip(tr("Plot each plant's traits over the days, the batch statistics and the infection "
                            "effect test; save the batch report."));
   file->addSeparator();
+  QAction* calibrate = file->addAction(tr("&Calibrate sensor mounting..."), this, &MainWindow::calibrateMounting);
+  calibrate->setObjectName(QStringLiteral("calibrate_mounting"));
+  calibrate->setStatusTip(tr("Hand-eye calibration of the DSLR or the ToF camera on the flange, through the arm."));
   QAction* settings = file->addAction(tr("&Settings..."), this, &MainWindow::editSettings);
   settings->setObjectName(QStringLiteral("settings"));
   settings->setShortcut(QKeySequence::Preferences);
@@ -334,6 +337,14 @@ void MainWindow::processSession() {
 
 void MainWindow::onProcessingEnded(const QString& dir, const QString& error) {
   syncStationActions();
+  if (dir == scanned_unopened_) {
+    // Scan plant: the new session is shown once, with its results (or raw, with the error).
+    scanned_unopened_.clear();
+    if (openSession(dir)) addToSessionList(dir);
+    if (!error.isEmpty()) showError(tr("Processing %1 failed: %2").arg(dir, error));
+    emit processingFinished(dir, error);
+    return;
+  }
   if (!error.isEmpty()) {
     showError(tr("Processing %1 failed: %2").arg(dir, error));
   } else if (dir == session_dir_ && scene_) {

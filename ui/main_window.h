@@ -147,6 +147,7 @@ class MainWindow : public QMainWindow {
   /// Opens the trait export dialog on the trait database.
   void exportTraits();
   void showHistory();
+  void calibrateMounting();
   /// Opens the settings dialog; on OK saves (QSettings), applies and, when asked,
   /// reprocesses the session shown with the new pipeline parameters.
   void editSettings();
@@ -201,6 +202,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<SessionScene> scene_;
   ColourMode mode_ = ColourMode::Height;  ///< the most legible first view of a raw scan
   QString session_dir_;
+  /// A session Scan plant recorded and is processing: opened when the processing ends.
+  QString scanned_unopened_;
   QString plant_id_;
   QString segmented_note_;  ///< why Segmented is unavailable
   QString last_error_;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The station half of MainWindow: the connection panel, the plant queue, the scan actions,
 // Stop and the log, wired to the StationController and the ScanWorkflow.
+#include <utility>
+
 #include <QAction>
 #include <QDateTime>
 #include <QDir>
@@ -25,6 +27,7 @@
 #include "ui/session_processor.h"
 #include "ui/station_controller.h"
 #include "ui/settings_dialog.h"
+#include "ui/calibration_wizard.h"
 #include "ui/history_dialog.h"
 #include "ui/trait_export_dialog.h"
 #include "ui/trait_panel.h"
@@ -154,8 +157,12 @@ void MainWindow::wireStation() {
     cancel_button_->show();
     statusBar()->showMessage(stage);
   });
-  connect(workflow_.get(), &ScanWorkflow::sessionAcquired, this, [this](const QString& dir) {
-    if (openSession(dir)) addToSessionList(dir);
+  connect(workflow_.get(), &ScanWorkflow::sessionAcquired, this, [this](const QString& dir, bool processing_follows) {
+    if (processing_follows) {
+      scanned_unopened_ = dir;  // opened once processed: the work of drawing it twice is saved
+    } else if (openSession(dir)) {
+      addToSessionList(dir);
+    }
   });
   connect(workflow_.get(), &ScanWorkflow::parametersComputed, this, [this](const QString& dir) {
     if (dir == session_dir_) traits_dock_->show();
@@ -164,6 +171,11 @@ void MainWindow::wireStation() {
 }
 
 void MainWindow::onWorkflowFinished(const QString& error) {
+  // Processing never started (or never ended): show what was recorded.
+  if (!scanned_unopened_.isEmpty()) {
+    const QString dir = std::exchange(scanned_unopened_, QString());
+    if (openSession(dir)) addToSessionList(dir);
+  }
   progress_bar_->hide();
   cancel_button_->hide();
   queue_panel_->setLocked(false);
@@ -227,6 +239,22 @@ void MainWindow::editSettings() {
   applySettings(dialog.settings());
   appendLog(tr("Settings saved to %1").arg(store.fileName()));
   if (dialog.reprocessRequested()) processSession();
+}
+
+void MainWindow::calibrateMounting() {
+  // The wizard holds its own controller connection; the controller grants one at a time.
+  if (connection_panel_->isConnected()) {
+    showError(tr("Disconnect the station first: the calibration wizard connects to the controller itself."));
+    return;
+  }
+  const auto path = CalibrationWizard::calibrate(this, settings_);
+  if (!path) return;
+  StationSettings changed = settings_;
+  changed.calibration_file = *path;
+  QSettings store;
+  saveStationSettings(store, changed);
+  applySettings(changed);
+  appendLog(tr("Calibration %1 written and put in force").arg(*path));
 }
 
 void MainWindow::stopStation() {

@@ -100,7 +100,7 @@ void ScanWorkflow::onScanFinished(const QString& plant_id, const QString& sessio
     if (row_ >= 0) queue_.setStatus(row_, PlantStatus::Failed, error);
     return end(tr("Scanning %1 failed: %2").arg(plant_id, error));
   }
-  emit sessionAcquired(session_dir);
+  emit sessionAcquired(session_dir, process_after_acquire_);
   if (!process_after_acquire_) {
     if (row_ >= 0)
       queue_.setStatus(row_, PlantStatus::Scanned, tr("Acquired, not processed"), session_dir,

@@ -76,8 +76,9 @@ class ScanWorkflow : public QObject {
  signals:
   /// The run is at `fraction` (0..1) of `stage` ("Acquire 3D data: view 2 of 3 ...").
   void progressed(double fraction, const QString& stage);
-  /// A session was recorded in `dir` (complete, with session.json).
-  void sessionAcquired(const QString& dir);
+  /// A session was recorded in `dir`; `processing_follows` when Scan plant goes on to process
+  /// it (the window then shows it once, with its results, instead of twice).
+  void sessionAcquired(const QString& dir, bool processing_follows);
   /// The traits of `dir` are in the database and ready to show.
   void parametersComputed(const QString& dir);
   /// The run ended; `error` is empty on success, else says what happened and what to do.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ui/session_processor.h"
 
+#include "ui/background_priority.h"
 #include "ui/process_worker.h"
 
 namespace phenoarm::ui {
@@ -12,6 +13,7 @@ SessionProcessor::SessionProcessor(QObject* parent)
   connect(worker_.get(), &ProcessWorker::progressed, this, &SessionProcessor::progressed);
   connect(worker_.get(), &ProcessWorker::finished, this, &SessionProcessor::onFinished);
   thread_.start();
+  runAtBackgroundPriority(worker_.get());
 }
 
 SessionProcessor::~SessionProcessor() {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ui/station_controller.h"
 
+#include "ui/background_priority.h"
+
 namespace phenoarm::ui {
 
 StationController::StationController(QObject* parent)
@@ -10,6 +12,7 @@ StationController::StationController(QObject* parent)
   // Connected first, so scanning() is false by the time other receivers see the signal.
   connect(worker_.get(), &StationWorker::scanFinished, this, [this] { scanning_plant_.clear(); });
   thread_.start();
+  runAtBackgroundPriority(worker_.get());
 }
 
 StationController::~StationController() {

@@ -3,19 +3,18 @@
 #include <cmath>
 #include <csignal>
 #include <ctime>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "app/cli/args.h"
-#include "app/cli/calibrate_moves.h"
 #include "app/cli/calibrate_report.h"
+#include "app/cli/calibrate_tof_report.h"
 #include "app/cli/commands.h"
+#include "calibration/calibration_session.h"
 #include "calibration/calibration_store.h"
-#include "calibration/dslr_hand_eye.h"
-#include "calibration/pose_set_check.h"
-#include "calibration/sim_board_dslr.h"
-#include "calibration/view_plan.h"
-#include "core/thesis_mountings.h"
+#include "calibration/tof_calibration_board.h"
 #include "core/utc_time.h"
 #include "devices/acquisition/station_config.h"
 #include "devices/arm/arm_address.h"
@@ -27,29 +26,33 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 constexpr const char* kUsage =
-    "usage: phenoarm-cli calibrate dslr --arm HOST[:PORT] --out FILE [--views N]\n"
+    "usage: phenoarm-cli calibrate dslr|tof --arm HOST[:PORT] --out FILE [--views N]\n"
     "                   [--board-distance M] [--true-mounting-offset-mm X,Y,Z]\n"
     "                   [--true-mounting-rot-deg RX,RY,RZ] [--seed S] [--override PCT]\n"
     "                   [--calibration FILE]\n"
-    "  Hand-eye calibration of the DSLR: moves the arm to N views of the chessboard of the\n"
-    "  simulated calibration station (9 x 6 corners of 16 mm, centre at (150, -300, -250) mm in\n"
-    "  the base frame, tilted 10 deg towards the arm), captures and detects the board, solves the\n"
-    "  intrinsics and T_flange_dslr with every OpenCV hand-eye method, prints the leave-one-out\n"
-    "  residuals and the mounting found, and writes the calibration file.\n"
+    "  Hand-eye calibration through the arm: moves to N views of the chessboard of the\n"
+    "  simulated calibration station (centre at (150, -300, -250) mm in the base frame, tilted\n"
+    "  10 deg towards the arm), captures and finds the board, solves the mounting with every\n"
+    "  method, prints the leave-one-out residuals and the mounting found, and writes the\n"
+    "  calibration file.\n"
+    "  dslr: 9 x 6 corners of 16 mm in the DSLR image; also solves the DSLR intrinsics.\n"
+    "  tof:  5 x 4 corners of 40 mm in the SR4000's amplitude image; each view's board pose\n"
+    "        comes from the 3D points (plane fit, corner rays), then OpenCV's AX = XB methods\n"
+    "        and a joint least squares over the mounting and the board pose.\n"
     "  --arm HOST:PORT   the arm controller or melfa-sim (port default 10001)\n"
     "  --out FILE        the calibration file to write (phenoarm.calibration/1)\n"
     "  --views N         board views planned (default 12, at least 10 recommended)\n"
-    "  --board-distance M  camera to board centre, metres (default 0.5)\n"
-    "  --true-mounting-offset-mm X,Y,Z  the simulated DSLR's true mounting differs from the\n"
+    "  --board-distance M  camera to board centre, metres (default 0.5 dslr, 0.55 tof)\n"
+    "  --true-mounting-offset-mm X,Y,Z  the simulated camera's true mounting differs from the\n"
     "                    drawing's by this translation in the flange frame (default 0,0,0)\n"
     "  --true-mounting-rot-deg RX,RY,RZ  ... and by this rotation about the flange axes, X then\n"
     "                    Y then Z (default 0,0,0)\n"
-    "  --seed S          image noise seed (default 1)\n"
+    "  --seed S          image / range noise seed (default 1)\n"
     "  --override PCT    arm speed override, 1..30 (default 10)\n"
-    "  --calibration F   the calibration in force: its DSLR mounting plans the views, its ToF\n"
-    "                    and gripper mountings are kept in the output (default: the thesis's\n"
-    "                    dimension-method values)\n"
-    "  Views the arm cannot take safely are skipped with the reason; images without the board\n"
+    "  --calibration F   the calibration in force: the mounting of the sensor calibrated plans\n"
+    "                    the views, the other mountings are kept in the output (default: the\n"
+    "                    thesis's dimension-method values)\n"
+    "  Views the arm cannot take safely are skipped with the reason; frames without the board\n"
     "  are listed and skipped. Ctrl-C or an arm error stops the arm and writes nothing.\n"
     "Exit: 0 written, 1 calibration or arm failed, 2 bad arguments or a degenerate pose set.\n";
 
@@ -83,48 +86,14 @@ core::Result<Eigen::Vector3d> triple(const Args& args, const std::string& name, 
   return core::makeError(core::ErrorCode::InvalidInput, m.str());
 }
 
-// Grey copy of a delivered image (R = G = B for the simulator; a real one is weighted).
-cv::Mat toGrey(const core::Image8& im) {
-  cv::Mat grey(im.height, im.width, CV_8UC1);
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x)
-      grey.at<std::uint8_t>(y, x) =
-          im.channels == 1
-              ? im.at(x, y)
-              : static_cast<std::uint8_t>(
-                    (299 * im.at(x, y, 0) + 587 * im.at(x, y, 1) + 114 * im.at(x, y, 2)) / 1000);
-  return grey;
-}
-
-// Moves through the plan and captures; fills `images`. Returns 0, or the exit code after
-// stopping the arm.
-int captureViews(devices::MelfaClient& arm, devices::Dslr& dslr, const CalibrationMoves& moves,
-                 std::vector<calib::BoardImage>& images) {
-  auto fail = [&](const std::string& what) {
-    arm.stop();
-    arm.shutdown();
-    std::cerr << "phenoarm-cli calibrate: " << what << "; the arm was stopped, nothing written.\n";
-    return 1;
-  };
-  int k = 0;
-  for (const CalibrationMove& m : moves.order) {
-    const std::string name = "view_" + std::to_string(m.index);
-    ++k;
-    if (g_interrupted) return fail("cancelled before " + name);
-    devices::MoveOptions options;
-    options.configuration = devices::configurationOf(*m.joints);
-    if (core::Status s = arm.moveTo(m.T_base_flange, options); !s)
-      return fail(g_interrupted ? "cancelled during the move to " + name
-                                : "moving to " + name + ": " + s.error().message);
-    auto pose = arm.readPose();
-    if (!pose) return fail("reading the pose at " + name + ": " + pose.error().message);
-    auto shot = dslr.capture();
-    if (!shot) return fail("capturing " + name + ": " + shot.error().message);
-    images.push_back({name, toGrey(shot->rgb), *pose});
-    std::cerr << "captured " << name << " (" << k << " of " << moves.order.size() << ")\n";
+// Prints progress to stderr and stops at Ctrl-C.
+class CliObserver final : public calib::CalibrationObserver {
+ public:
+  void captured(const calib::CalibrationViewReport& view) override {
+    std::cerr << "captured " << view.name << " (" << view.number << " of " << view.total << ")\n";
   }
-  return 0;
-}
+  bool cancelled() const override { return g_interrupted; }
+};
 
 }  // namespace
 
@@ -137,15 +106,15 @@ int runCalibrateCommand(int argc, char** argv) {
   if (!args) return exit_code;
   const std::vector<std::string>& what = args->positional();
   if (what.size() != 1 || (what[0] != "dslr" && what[0] != "tof"))
-    return bad("say what to calibrate: 'calibrate dslr' (the ToF route is not built yet)");
-  if (what[0] == "tof")
-    return bad("'calibrate tof' is not built yet; use the dimension method (calibration-init)");
+    return bad("say what to calibrate: 'calibrate dslr' or 'calibrate tof'");
   if (!args->has("arm")) return bad("--arm HOST:PORT is required (e.g. 127.0.0.1:10001)");
   if (!args->has("out")) return bad("--out FILE is required");
+  const bool tof = what[0] == "tof";
   auto views = args->integer("views", 12, 1, 40);
   auto seed = args->integer("seed", 1, 0, (1LL << 62));
   auto override_pct = args->integer("override", 10, 1, 100);
-  auto distance = args->number("board-distance", 0.5, 0.45, 0.8);
+  auto distance = tof ? args->number("board-distance", calib::kTofBoardDistanceM, 0.5, 0.9)
+                      : args->number("board-distance", 0.5, 0.45, 0.8);
   auto offset_mm = triple(*args, "true-mounting-offset-mm", 50.0);
   auto rot_deg = triple(*args, "true-mounting-rot-deg", 10.0);
   for (const core::Error* e :
@@ -156,38 +125,27 @@ int runCalibrateCommand(int argc, char** argv) {
   auto address = devices::parseArmAddress(*args->value("arm"));
   if (!address) return bad(address.error().message);
 
-  calib::CalibrationSet calibration = calib::dimensionMethodDefaults();
+  calib::CalibrationSessionParams params;
+  params.sensor = tof ? calib::CalibrationSensor::Tof : calib::CalibrationSensor::Dslr;
+  params.views = static_cast<int>(*views);
+  params.board_distance_m = *distance;
+  params.true_offset_m = *offset_mm * 1e-3;
+  params.true_rotation_rad = *rot_deg * kDeg;
+  params.seed = static_cast<std::uint64_t>(*seed);
   if (auto file = args->value("calibration")) {
     auto read = calib::readCalibrationFile(*file);
     if (!read) return bad(read.error().message);
-    calibration = *read;
+    params.calibration = *read;
   }
   devices::StationConfig station = devices::simulatedStationConfig();
-  station.safety.T_flange_camera = calibration.tof.T_flange_sensor;  // the ToF body is mounted
+  station.safety.T_flange_camera = params.calibration.tof.T_flange_sensor;  // the ToF body
   if (core::Status s = devices::checkSafeOverride(station.safety, static_cast<int>(*override_pct));
       !s)
     return bad(s.error().message);
-  const core::Pose nominal = calibration.dslr.T_flange_sensor;
-  // The simulator's camera sits off the drawing's mounting by the given amount.
-  const core::Pose truth =
-      calib::perturbedMounting(core::thesisFlangeDslr(), *offset_mm * 1e-3, *rot_deg * kDeg);
-
-  calib::SimBoardDslrOptions sim;
-  sim.T_flange_dslr = truth;
-  sim.render.seed = static_cast<std::uint64_t>(*seed);
-  calib::ViewPlanParams plan;
-  plan.count = static_cast<int>(*views);
-  plan.distance_m = *distance;
-  plan.max_tilt_deg = 25.0;  // the board place was chosen so that these views are reachable
-  plan.max_roll_deg = 20.0;
-  const cv::Point3d c = sim.board.centre();
-  const std::vector<core::Pose> T_base_dslr = calib::planBoardViews(
-      sim.T_base_board * Eigen::Vector3d(c.x, c.y, c.z), calib::simCalibrationBoardNormal(), plan);
-  std::vector<core::Pose> planned;
-  for (const core::Pose& T : T_base_dslr) planned.push_back(T * nominal.inverse());
-  if (core::Status s = calib::checkPoseSet(planned); !s)
-    return bad("the planned views cannot determine the mounting: " + s.error().message +
-               " (raise --views)");
+  const calib::CalibrationPlan plan = calib::planCalibration(params);
+  if (!plan.pose_check)
+    return bad("the planned views cannot determine the mounting: " +
+               plan.pose_check.error().message + " (raise --views)");
 
   devices::MelfaClientOptions arm_options;
   arm_options.host = address->host;
@@ -205,49 +163,43 @@ int runCalibrateCommand(int argc, char** argv) {
               << "\n";
     return 1;
   }
-  const CalibrationMoves moves =
-      planCalibrationMoves(T_base_dslr, nominal, station.safety, *joints);
-  for (const CalibrationMove& m : moves.skipped)
+  const calib::CalibrationRoute route = calib::routeCalibration(plan, station.safety, *joints);
+  for (const calib::CalibrationMove& m : route.moves.skipped)
     std::cerr << "skipping view_" << m.index << ": " << m.reason << "\n";
-  std::vector<core::Pose> reachable;
-  for (const CalibrationMove& m : moves.order) reachable.push_back(m.T_base_flange);
-  if (core::Status s = calib::checkPoseSet(reachable); !s) {
+  if (!route.pose_check) {
     arm.shutdown();
     return bad("the reachable views cannot determine the mounting, nothing was moved: " +
-               s.error().message);
+               route.pose_check.error().message);
   }
 
-  calib::SimBoardDslr dslr(sim, [&arm] { return arm.readPose(); });
   struct sigaction action {};
   action.sa_handler = onCalibrateInterrupt;
   g_arm = &arm;
   sigaction(SIGINT, &action, nullptr);
-  std::vector<calib::BoardImage> images;
-  const int captured = captureViews(arm, dslr, moves, images);
+  CliObserver observer;
+  auto captures = calib::captureCalibrationViews(arm, plan, route.moves, observer);
   g_arm = nullptr;
-  if (captured != 0) return captured;
-  arm.shutdown();
-
-  calib::DslrHandEyeParams params;
-  params.board = sim.board;
-  const core::Result<calib::DslrHandEyeResult> result = calib::calibrateDslrHandEye(images, params);
-  if (!result) {
-    std::cerr << "phenoarm-cli calibrate: " << result.error().message << "\nnothing written.\n";
+  if (!captures) {
+    std::cerr << "phenoarm-cli calibrate: " << captures.error().message << ", nothing written.\n";
     return 1;
   }
-  for (const calib::SkippedImage& s : result->skipped)
-    std::cout << "skipped image " << s.name << ": " << s.reason << "\n";
-  printReport(*result, nominal, truth);
 
+  auto outcome = calib::solveCalibration(plan, *captures, core::utcNow());
+  if (!outcome) {
+    std::cerr << "phenoarm-cli calibrate: " << outcome.error().message << "\nnothing written.\n";
+    return 1;
+  }
+  for (const calib::CalibrationSkip& s : outcome->skipped)
+    std::cout << (tof ? "skipped frame " : "skipped image ") << s.name << ": " << s.reason << "\n";
+  if (outcome->tof)
+    printTofReport(*outcome->tof, plan.drawing, plan.truth);
+  else
+    printReport(*outcome->dslr, plan.nominal, plan.truth);
   if (g_interrupted) {
     std::cerr << "phenoarm-cli calibrate: cancelled; nothing written.\n";
     return 1;
   }
-  const std::string date = core::utcNow();
-  calibration.dslr = result->bestMounting(date);
-  calibration.dslr_intrinsics = result->intrinsics;
-  calibration.dslr_intrinsics.date = date;
-  if (core::Status s = calib::writeCalibrationFile(*args->value("out"), calibration); !s) {
+  if (core::Status s = calib::writeCalibrationFile(*args->value("out"), outcome->calibration); !s) {
     std::cerr << "phenoarm-cli calibrate: " << s.error().message << "\n";
     return 1;
   }

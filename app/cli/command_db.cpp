@@ -15,11 +15,13 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kUsage =
-    "usage: phenoarm-cli db import [--db FILE] SESSION_DIR...\n"
-    "       phenoarm-cli db export --csv OUT.csv [--db FILE] [--batch B] [--plant ID]\n"
+    "usage: phenoarm-cli db import [--db FILE|URI] SESSION_DIR...\n"
+    "       phenoarm-cli db export --csv OUT.csv [--db FILE|URI] [--batch B] [--plant ID]\n"
     "                              [--from YYYY-MM-DD] [--to YYYY-MM-DD]\n"
-    "  The SQLite trait database (default $XDG_DATA_HOME/phenoarm/traits.sqlite, else\n"
-    "  ~/.local/share/phenoarm/traits.sqlite; the GUI uses the same one).\n"
+    "  The trait database: an SQLite file (default $XDG_DATA_HOME/phenoarm/traits.sqlite, else\n"
+    "  ~/.local/share/phenoarm/traits.sqlite; the GUI uses the same one), or a database on a\n"
+    "  PostgreSQL server shared by several stations, named by its URI\n"
+    "  postgresql://user:password@host:port/database (the database must exist).\n"
     "  import   records processed sessions (a folder of sessions stands for every session in\n"
     "           it); a session already recorded is replaced, never duplicated\n"
     "  export   writes the tidy trait table of the selected sessions, the same columns and\n"
@@ -97,7 +99,7 @@ int runExport(int argc, char** argv) {
   }
   auto path = databasePath(*args);
   std::error_code ec;
-  if (path && !fs::exists(*path, ec)) {
+  if (path && !core::isPostgresLocation(path->string()) && !fs::exists(*path, ec)) {
     // Opening would create an empty database; an export from nothing is a mistyped --db.
     std::cerr
         << "phenoarm-cli db export: no trait database at " << path->string()

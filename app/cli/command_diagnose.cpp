@@ -13,6 +13,7 @@
 #include "core/diagnosis.h"
 #include "core/diagnosis_model_json.h"
 #include "core/image_io.h"
+#include "core/session_diagnosis.h"
 
 namespace phenoarm::app {
 namespace {
@@ -20,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: phenoarm-cli diagnose --model MODEL.json IMAGE_OR_DIR...\n"
+    "usage: phenoarm-cli diagnose --model MODEL.json IMAGE_DIR_OR_SESSION...\n"
     "  Diagnoses leaf images with a model written by 'phenoarm-cli train': per image the\n"
     "  posterior of each class (normalised, the texture windows combined) and the call.\n"
     "  A folder contributes its leaf images (PNG, JPEG, TIFF) and those of its subfolders named\n"
@@ -30,6 +31,10 @@ constexpr const char* kUsage =
     "  P017_leaf2_day3.png is plant P017) are combined into one call per plant over all the\n"
     "  arguments (all its leaves and sampling days, each weighted equally, by the mean log\n"
     "  posterior); images whose name has no '_' get no plant call.\n"
+    "  A session folder (with session.json) contributes the images 'image-leaves' recorded\n"
+    "  (purpose \"diagnosis\"): they are combined into the plant's call the same way, and the\n"
+    "  diagnosis block of its results/traits.json is written (infected_probability, call\n"
+    "  positive/negative/uncertain - uncertain within 0.1 of 0.5 -, per_leaf).\n"
     "  Exit code 0; 1 when some images could not be diagnosed (each is listed with the\n"
     "  reason); 2 on a usage or input error (missing path, a folder without images, a\n"
     "  malformed model file).\n";
@@ -62,6 +67,39 @@ std::string callName(const core::DiagnosisModel& model, bool positive) {
   return "not-" + model.positive_class;
 }
 
+/// Diagnoses each session's leaf images and writes its traits.json diagnosis block; prints
+/// one line per image and one per session. Adds the undiagnosable images to `failed_images`;
+/// returns how many sessions got no block.
+long diagnoseSessions(const core::DiagnosisModel& model, const std::vector<fs::path>& sessions,
+                      long& failed_images) {
+  long failed = 0;
+  const core::SessionDiagnosisParams params;
+  for (const fs::path& dir : sessions) {
+    auto d = core::diagnoseSession(dir, model, params);
+    if (!d) {
+      std::cout << dir.string() << "  not diagnosed: " << d.error().message << "\n";
+      ++failed;
+      continue;
+    }
+    for (const auto& leaf : d->per_leaf) {
+      std::cout << (dir / leaf.file).string() << "  leaf "
+                << (leaf.leaf_index ? std::to_string(*leaf.leaf_index) : std::string("?")) << "  ";
+      if (leaf.probability) {
+        std::cout << "p(" << model.positive_class << ")=" << fmt("%.4g", *leaf.probability)
+                  << " call=" << core::diagnosisCall(leaf.probability, params.uncertain_margin) << "\n";
+      } else {
+        std::cout << "not diagnosed: " << leaf.error << "\n";
+        ++failed_images;
+      }
+    }
+    std::cout << "session " << dir.string() << "  infected_probability="
+              << (d->infected_probability ? fmt("%.4g", *d->infected_probability) : "null")
+              << " call=" << d->call << " images=" << d->leaves_diagnosed << " of "
+              << d->per_leaf.size() << " (written to results/traits.json)\n";
+  }
+  return failed;
+}
+
 }  // namespace
 
 int runDiagnoseCommand(int argc, char** argv) {
@@ -85,9 +123,12 @@ int runDiagnoseCommand(int argc, char** argv) {
       std::find(classes.begin(), classes.end(), model->positive_class) - classes.begin());
 
   std::vector<Input> inputs;
+  std::vector<fs::path> sessions;
   std::error_code ec;
   for (const std::string& arg : args->positional()) {
-    if (fs::is_regular_file(arg, ec)) {
+    if (fs::is_directory(arg, ec) && fs::exists(fs::path(arg) / "session.json", ec)) {
+      sessions.push_back(arg);
+    } else if (fs::is_regular_file(arg, ec)) {
       inputs.push_back({arg, -1});
     } else if (fs::is_directory(arg, ec)) {
       const std::size_t before = inputs.size();
@@ -164,9 +205,14 @@ int runDiagnoseCommand(int argc, char** argv) {
     std::cout << "Accuracy per plant: " << fmt("%.1f", pct(plants_correct, plants_labelled))
               << " % (" << plants_correct << " of " << plants_labelled << ")\n";
   }
-  if (failed > 0) {
-    std::cerr << "phenoarm-cli diagnose: " << failed << " of " << inputs.size()
-              << " images could not be diagnosed (listed above)\n";
+  const long sessions_failed = diagnoseSessions(*model, sessions, failed);
+  if (failed > 0 || sessions_failed > 0) {
+    std::cerr << "phenoarm-cli diagnose: " << failed << " images";
+    if (sessions.empty())
+      std::cerr << " of " << inputs.size();
+    else
+      std::cerr << " and " << sessions_failed << " of " << sessions.size() << " sessions";
+    std::cerr << " could not be diagnosed (listed above)\n";
     return 1;
   }
   return 0;

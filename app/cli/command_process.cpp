@@ -14,12 +14,13 @@ namespace phenoarm::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: phenoarm-cli process [--jobs J] [--method thesis|robust] [--db FILE] SESSION_DIR...\n"
+    "usage: phenoarm-cli process [--jobs J] [--method thesis|robust] [--db FILE|URI] SESSION_DIR...\n"
     "  Runs the 3D pipeline on each session and writes its results/ (traits.json,\n"
     "  segmented.pcd). A folder of sessions stands for every session in it.\n"
     "  --jobs J     sessions processed in parallel (default 1)\n"
     "  --method M   stem/leaf segmentation: robust (default) or thesis\n"
-    "  --db FILE    also record each processed session in this trait database (see 'db')\n";
+    "  --db FILE|URI also record each processed session in this trait database, an SQLite file or a\n"
+    "               postgresql:// server (see 'db')\n";
 
 }  // namespace
 

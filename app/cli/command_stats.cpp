@@ -187,7 +187,8 @@ int runStatsCommand(int argc, char** argv) {
             << " without an infection status); infection from "
             << (obs->infection_source.empty() ? "nowhere" : obs->infection_source) << "\n";
   if (obs->infection_source.empty()) {
-    std::cerr << "phenoarm-cli stats: the table has no diagnosis column; pass --labels ELISA.csv "
+    std::cerr << "phenoarm-cli stats: the table has no diagnosis calls (no diagnosis column, or "
+                 "no session diagnosed positive or negative); pass --labels ELISA.csv "
                  "(columns "
                  "plant_id,infected) to run the effect test\n";
     return 1;

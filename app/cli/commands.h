@@ -36,16 +36,24 @@ int runRunCommand(int argc, char** argv);
 
 int runCalibrationInitCommand(int argc, char** argv);
 
-/// `phenoarm-cli calibrate dslr --arm HOST:PORT --out FILE ...`: DSLR hand-eye calibration.
+/// `phenoarm-cli calibrate dslr|tof --arm HOST:PORT --out FILE ...`: DSLR or ToF hand-eye calibration.
 int runCalibrateCommand(int argc, char** argv);
 
 /// `phenoarm-cli train --images DIR --out MODEL.json ...`: trains the leaf diagnosis.
 int runTrainCommand(int argc, char** argv);
 
-/// `phenoarm-cli diagnose --model MODEL.json IMAGE_OR_DIR...`: per leaf and per plant calls.
+/// `phenoarm-cli diagnose --model MODEL.json IMAGE_DIR_OR_SESSION...`: per leaf and per plant
+/// calls; for a session folder also its traits.json diagnosis block.
 int runDiagnoseCommand(int argc, char** argv);
+
+/// `phenoarm-cli image-leaves SESSION_DIR --arm HOST:PORT [--leaves N] ...`: DSLR images of
+/// the top leaves of a processed session, for the diagnosis.
+int runImageLeavesCommand(int argc, char** argv);
 
 /// `phenoarm-cli simulate-leaves --out DIR ...`: a labelled folder of simulated leaf images.
 int runSimulateLeavesCommand(int argc, char** argv);
+
+/// `phenoarm-cli probe SESSION_DIR --leaf N --arm HOST:PORT ...`: the gripper to a leaf centre.
+int runProbeCommand(int argc, char** argv);
 
 }  // namespace phenoarm::app

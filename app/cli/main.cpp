@@ -14,7 +14,7 @@ constexpr const char* kUsage =
     "  acquire    drive the arm through the views and record a session (melfa-sim or a controller)\n"
     "  run        acquire a session as `acquire` does, then process it\n"
     "  calibration-init  write a calibration file with the thesis's dimension-method mountings\n"
-    "  calibrate  hand-eye calibration of the DSLR: board views through the arm (calibrate dslr)\n"
+    "  calibrate  hand-eye calibration of the DSLR or the ToF camera: board views through the arm\n"
     "  process    run the 3D pipeline on sessions and write their results\n"
     "  export     write the tidy trait table (CSV) of processed sessions\n"
     "  db         record sessions in the trait database (import) and export tables from it\n"
@@ -22,7 +22,9 @@ constexpr const char* kUsage =
     "  evaluate   compare results with the truth of simulated sessions\n"
     "  simulate-leaves  write a labelled folder of simulated DSLR leaf images\n"
     "  train      train the leaf diagnosis (texture + naive Bayes) from a labelled image folder\n"
+    "  image-leaves  DSLR images of the top leaves of a processed session (for the diagnosis)\n"
     "  diagnose   call leaf images and plants healthy or infected with a trained model\n"
+    "  probe      bring the gripper to a leaf centre of a processed session (approach along the normal)\n"
     "Run 'phenoarm-cli COMMAND --help' for the options of a command.\n";
 
 }  // namespace
@@ -49,7 +51,9 @@ int main(int argc, char** argv) {
   if (command == "evaluate") return phenoarm::app::runEvaluateCommand(argc, argv);
   if (command == "simulate-leaves") return phenoarm::app::runSimulateLeavesCommand(argc, argv);
   if (command == "train") return phenoarm::app::runTrainCommand(argc, argv);
+  if (command == "image-leaves") return phenoarm::app::runImageLeavesCommand(argc, argv);
   if (command == "diagnose") return phenoarm::app::runDiagnoseCommand(argc, argv);
+  if (command == "probe") return phenoarm::app::runProbeCommand(argc, argv);
   std::cerr << "phenoarm-cli: unknown command '" << command << "'\n" << kUsage;
   return 2;
 }

@@ -23,6 +23,7 @@ struct DslrSimTruth {
   bool infected = false;
   double severity = 0;  ///< 0..1, share and strength of chlorotic streaks
   double extent = 0;    ///< 0..1, share of the visible leaf length, from the base, with symptoms
+  std::optional<int> leaf_index;  ///< the simulated plant's leaf in view (SimPlantDslr), 1-based
 };
 
 /// What came with an image.

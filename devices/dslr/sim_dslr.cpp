@@ -14,7 +14,7 @@ core::Result<DslrImage> SimDslr::capture() {
   out.metadata.sequence = sequence_++;
   out.metadata.intrinsics = camera_.intrinsics();
   out.metadata.truth = DslrSimTruth{leaf_.infected, leaf_.infected ? leaf_.severity : 0.0,
-                                    leaf_.infected ? leaf_.extent : 0.0};
+                                    leaf_.infected ? leaf_.extent : 0.0, std::nullopt};
   return out;
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/types.h"
 #include "devices/sim/leaf_blade.h"
+#include "devices/sim/plant_infection.h"
 #include "devices/sim/seeded_random.h"
 #include "devices/sim/stem_tube.h"
 
@@ -278,6 +279,9 @@ MaizePlant generateMaizePlant(const MaizePlantParams& params, std::uint64_t seed
   float top_z = static_cast<float>(soil_z);
   for (const Eigen::Vector3f& v : plant.mesh.vertices) top_z = std::max(top_z, v.z());
   plant.truth.plant_height_m = static_cast<double>(top_z) - soil_z;
+  const PlantInfection infection = simulatedInfection(seed);
+  plant.truth.infected = infection.infected;
+  plant.truth.infection_severity = infection.severity;
   return plant;
 }
 

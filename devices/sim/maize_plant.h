@@ -53,6 +53,7 @@ struct MaizePlant {
 ///   surface, i.e. flattened (the rolled whorl leaf looks narrower than this);
 ///   area_m2: sum of the leaf's triangle areas (one side); inclination and azimuth of the
 ///   base-to-tip chord; center_base: midrib midpoint by arc length.
+/// - infected, infection_severity: simulatedInfection(seed) (what the simulated DSLR shows).
 /// Labels: core::kLabelStem for the stem tube, core::leafLabel(k) for leaf k. About 4k
 /// (V2) to 18k (V5) triangles, a few milliseconds.
 MaizePlant generateMaizePlant(const MaizePlantParams& params, std::uint64_t seed);

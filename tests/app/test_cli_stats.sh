@@ -54,6 +54,20 @@ set -e
 grep -q -- "--labels" "$tmp/nolab.err" || fail "the message does not say to pass --labels"
 grep -q "^B1 *mock" "$tmp/nolab.txt" || fail "statistics missing without labels"
 
+# The same table as exported with diagnoses (the last two columns): the plant rows' calls
+# match the ELISA labels, so without labels the same effect is found. Each leaf row carries
+# the opposite call: a leaf image's call must not override the session's.
+awk -F, -v OFS=, 'NR == 1 { print $0, "diagnosis_call", "infected_probability"; next }
+  { inf = substr($2, 2) + 0 < 4; if ($7 == "leaf") inf = !inf
+    print $0, (inf ? "positive" : "negative"), (inf ? "0.900" : "0.100") }' \
+  "$tmp/traits.csv" > "$tmp/diagnosed.csv"
+"$cli" stats --csv "$tmp/diagnosed.csv" > "$tmp/diag.txt" ||
+  fail "stats on the diagnosed table without labels failed: $(cat "$tmp/diag.txt")"
+grep -q "32 observations, df_resid 29" "$tmp/diag.txt" || fail "diagnosed table: effect test not on 32 observations"
+awk '$1 == "infected" && NF >= 7 { found = 1; if ($2 < -0.2001 || $2 > -0.1999) exit 1 }
+     END { if (!found) exit 1 }' "$tmp/diag.txt" ||
+  fail "diagnosed table: infected coefficient is not -0.2: $(grep ^infected "$tmp/diag.txt")"
+
 # All healthy: the infected effect cannot be estimated, and the message says so.
 sed 's/,1$/,0/' "$tmp/elisa.csv" > "$tmp/healthy.csv"
 set +e

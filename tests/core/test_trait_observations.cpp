@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/ols_effect_test.h"
 #include "core/trait_table.h"
 
 namespace phenoarm::core {
@@ -139,6 +140,70 @@ TEST(TraitObservations, DiagnosisColumnAppliesToTheWholeSession) {
   auto bad = traitObservations(table({s1, s2, s3}, header), traitSelection("leaf_length").value());
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("'maybe'"), std::string::npos);
+}
+
+TEST(TraitObservations, ExportedDiagnosesGiveTheEffectTestWithoutLabels) {
+  // 8 plants x 4 daily sessions, plants P0-P3 diagnosed positive, as the export writes them
+  // (diagnosis_call and infected_probability on every row). log(stem height) = log(30) +
+  // 0.1 day - 0.2 infected +/- 0.02, the sign alternating so that the deviations cancel
+  // within every day and arm: the fit on exact values gives -0.2. Each imaged leaf says the
+  // opposite of its plant: only the plant row's call may count.
+  std::vector<std::vector<std::vector<std::string>>> sessions;
+  for (int p = 0; p < 8; ++p) {
+    const bool infected = p < 4;
+    for (int d = 0; d < 4; ++d) {
+      SessionManifest m;
+      m.id = "s" + std::to_string(p) + "_" + std::to_string(d);
+      m.created = "2026-12-0" + std::to_string(d + 1) + "T09:00:00Z";
+      m.plant.id = "P" + std::to_string(p);
+      m.plant.batch = "B1";
+      m.plant.treatment = infected ? "inoculated" : "mock";
+      TraitsDocument doc;
+      const double sign = (p + d) % 2 ? 1 : -1;
+      doc.traits.stem_height_m = 0.030 * std::exp(0.1 * d - 0.2 * infected + 0.02 * sign);
+      doc.traits.leaves.resize(1);
+      doc.traits.leaves[0].index = 1;
+      doc.diagnosis.call = infected ? "positive" : "negative";
+      doc.diagnosis.infected_probability = infected ? 0.9 : 0.1;
+      TraitsLeafDiagnosis leaf;
+      leaf.leaf_index = 1;
+      leaf.probability = infected ? 0.1 : 0.9;
+      leaf.call = infected ? "negative" : "positive";
+      doc.diagnosis.per_leaf = {leaf};
+      sessions.push_back(traitTableRows(m, doc));
+    }
+  }
+  auto obs = traitObservations(table(sessions), traitSelection("stem_height").value());
+  ASSERT_TRUE(obs.ok()) << obs.error().message;
+  EXPECT_EQ(obs->infection_source, "diagnosis column");
+  EXPECT_EQ(obs->unlabelled, 0u);
+  for (const auto& o : obs->rows)
+    EXPECT_EQ(o.infected, std::optional<bool>(o.plant_id < "P4")) << o.session_id;
+  const auto effect = effectObservations(*obs);
+  ASSERT_EQ(effect.size(), 32u);
+  auto fit = testInfectionEffect(effect);
+  ASSERT_TRUE(fit.ok()) << fit.error().message;
+  double infected_effect = 0;
+  for (const auto& c : fit->coefficients) {
+    if (c.name == "infected") infected_effect = c.estimate;
+  }
+  // The table rounds heights (~24-40 mm) to 0.1 mm: each log value moves by at most
+  // 0.05 / 24 = 0.0021, and in this balanced design the infected coefficient is a difference
+  // of arm means, so it moves by at most twice that.
+  EXPECT_NEAR(infected_effect, -0.2, 0.0042);
+
+  // Never diagnosed (every plant row not_run): no source, so the caller asks for labels.
+  for (auto& s : sessions) {
+    for (auto& row : s) {
+      row[row.size() - 2] = row[6] == "plant" ? "not_run" : "";
+      row.back() = "";
+    }
+  }
+  auto undiagnosed = traitObservations(table(sessions), traitSelection("stem_height").value());
+  ASSERT_TRUE(undiagnosed.ok()) << undiagnosed.error().message;
+  EXPECT_EQ(undiagnosed->infection_source, "");
+  EXPECT_EQ(undiagnosed->unlabelled, 32u);
+  EXPECT_TRUE(effectObservations(*undiagnosed).empty());
 }
 
 TEST(TraitObservations, TableErrorsNameTheProblem) {

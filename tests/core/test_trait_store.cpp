@@ -15,83 +15,18 @@
 #include "core/trait_table.h"
 #include "devices/sim/session_simulator.h"
 #include "tests/core/sqlite_crash_vfs.h"
+#include "tests/core/trait_store_sessions.h"
 #include "tests/support/temp_dir.h"
 
 namespace phenoarm::core {
 namespace {
 
 namespace fs = std::filesystem;
+using phenoarm::testing::SessionSpec;
+using phenoarm::testing::tableFromFiles;
 using phenoarm::testing::TempDir;
+using phenoarm::testing::writeProcessedSession;
 using Rows = std::vector<std::vector<std::string>>;
-
-/// What a processed session on disk is made of, with values that exercise the table's cells:
-/// several leaves, an unmeasured trait, a treatment that needs CSV quoting; `seed` varies the
-/// numbers (chosen away from round millimetres so formatting is tested, not just integers).
-struct SessionSpec {
-  std::string plant = "11A";
-  std::string batch = "1";
-  std::string created = "2026-12-14T10:03:22Z";
-  int leaves = 3;
-  double seed = 1;
-};
-
-/// Writes session.json and results/traits.json under `root` as `phenoarm-cli process` leaves
-/// them; returns the session folder.
-fs::path writeProcessedSession(const fs::path& root, const SessionSpec& s) {
-  SessionManifest m;
-  m.id = s.created + "_" + s.plant;
-  for (char& c : m.id) c = c == ':' ? '-' : c;
-  m.created = s.created;
-  m.plant.id = s.plant;
-  m.plant.batch = s.batch;
-  m.plant.treatment = "mock, \"control\"";
-  m.plant.days_after_inoculation = static_cast<int>(s.seed) + 13;
-  ViewRecord view;
-  view.file = "views/view_00.pcd";
-  m.views.push_back(view);
-  const fs::path dir = root / m.id;
-  if (!writeSessionManifest(dir, m).ok()) throw std::runtime_error("cannot write " + dir.string());
-
-  TraitsDocument doc;
-  doc.session_id = m.id;
-  doc.plant_id = s.plant;
-  doc.software = "phenoarm test";
-  doc.traits.leaf_count = s.leaves;
-  doc.traits.stem_height_m = 0.11234 * s.seed;
-  doc.traits.plant_height_m = 0.40071 + 0.001 * s.seed;
-  // stem diameter left unmeasured: an empty cell, not zero
-  doc.traits.soil_height_m = 0.14;
-  for (int i = 1; i <= s.leaves; ++i) {
-    LeafTraits leaf;
-    leaf.index = i;
-    leaf.length_m = 0.1804 + 0.0113 * i * s.seed;
-    leaf.width_m = 0.02216 + 0.0001 * i;
-    leaf.area_m2 = 0.0029137 * i;
-    leaf.inclination_rad = 0.5 - 0.07 * i;
-    leaf.azimuth_rad = -1.2 + 0.9 * i;
-    leaf.points = static_cast<std::size_t>(700 + 11 * i);
-    if (i == s.leaves) leaf.width_m.reset();  // the top leaf's width unmeasured
-    doc.traits.leaves.push_back(leaf);
-  }
-  doc.points_raw = 76032;
-  doc.points_kept = 9000;
-  doc.timing_ms = {{"total", 1.0}};
-  if (!writeTraits(dir, doc).ok())
-    throw std::runtime_error("cannot write traits in " + dir.string());
-  return dir;
-}
-
-/// The rows `phenoarm-cli export` writes for these sessions, in the order given.
-Rows tableFromFiles(const std::vector<fs::path>& dirs) {
-  Rows rows;
-  for (const fs::path& dir : dirs) {
-    auto m = readSessionManifest(dir);
-    auto t = readTraits(dir);
-    if (!m || !t) throw std::runtime_error("cannot read " + dir.string());
-    for (auto& row : traitTableRows(*m, *t)) rows.push_back(std::move(row));
-  }
-  return rows;
-}
 
 Rows exportAll(const fs::path& db, const SessionSelection& selection = {}) {
   auto store = TraitStore::open(db);
@@ -147,7 +82,7 @@ TEST(TraitStore, ExportEqualsTheTraitTableOfTheSameSessions) {
   const fs::path late =
       writeProcessedSession(tmp.path(), {"12B", "2", "2026-12-15T08:00:00Z", 4, 2});
   const fs::path early =
-      writeProcessedSession(tmp.path(), {"11A", "1", "2026-12-14T10:03:22Z", 3, 1});
+      writeProcessedSession(tmp.path(), {"11A", "1", "2026-12-14T10:03:22Z", 3, 1, true});
   const fs::path tie =
       writeProcessedSession(tmp.path(), {"10C", "1", "2026-12-14T10:03:22Z", 2, 3});
   auto store = TraitStore::open(tmp.path() / "traits.sqlite");
@@ -164,6 +99,10 @@ TEST(TraitStore, ExportEqualsTheTraitTableOfTheSameSessions) {
   ASSERT_EQ(rows->size(), 3u + 4u + 2u + 3u);  // a plant row per session plus its leaves
   EXPECT_EQ(*rows, expected);
   for (const auto& row : *rows) EXPECT_EQ(row.size(), traitTableColumns().size());
+  // The diagnosed session's calls went through the database (the table of its files has them).
+  EXPECT_EQ((*rows)[3][18], "positive");  // 11A's plant row, after 10C's plant and two leaves
+  EXPECT_EQ((*rows)[4][18], "positive");  // its leaf 1
+  EXPECT_EQ((*rows)[0][18], "not_run");   // 10C, never diagnosed
 
   // A new connection (the GUI's, tomorrow's) reads the same.
   store = TraitStore::open(tmp.path() / "traits.sqlite");

@@ -54,6 +54,55 @@ TEST(TraitTable, OneRowPerPlantAndPerLeafWithUnitsInTheHeader) {
   for (const auto& row : *parsed) EXPECT_EQ(row.size(), header.size());
 }
 
+TEST(TraitTable, DiagnosisColumnsComeLastWithThePlantsCallAndEachImagedLeafs) {
+  const auto& columns = traitTableColumns();
+  ASSERT_EQ(columns.size(), 20u);
+  // Appended: the 18 columns readers by position know keep their places.
+  EXPECT_EQ(columns[17], "leaf_points");
+  EXPECT_EQ(columns[18], "diagnosis_call");
+  EXPECT_EQ(columns[19], "infected_probability");
+
+  SessionManifest m;
+  m.id = "s1";
+  TraitsDocument doc;
+  doc.traits.leaves.resize(3);
+  for (int i = 0; i < 3; ++i) doc.traits.leaves[static_cast<std::size_t>(i)].index = i + 1;
+  // Never diagnosed: the plant row says so, no probability; the leaf rows are empty.
+  auto rows = traitTableRows(m, doc);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0][18], "not_run");
+  EXPECT_EQ(rows[0][19], "");
+  for (std::size_t r = 1; r < 4; ++r) {
+    EXPECT_EQ(rows[r][18], "") << r;
+    EXPECT_EQ(rows[r][19], "") << r;
+  }
+
+  // Diagnosed from two images: leaf 3's (twice: the first counts) and leaf 1's, which could
+  // not be diagnosed; leaf 2 was not imaged.
+  doc.diagnosis.call = "uncertain";
+  doc.diagnosis.infected_probability = 0.5626;
+  TraitsLeafDiagnosis leaf3;
+  leaf3.leaf_index = 3;
+  leaf3.probability = 0.9174;
+  leaf3.call = "positive";
+  TraitsLeafDiagnosis leaf3_again = leaf3;
+  leaf3_again.probability = 0.2;
+  leaf3_again.call = "negative";
+  TraitsLeafDiagnosis leaf1;
+  leaf1.leaf_index = 1;
+  leaf1.error = "no leaf in the image";
+  doc.diagnosis.per_leaf = {leaf1, leaf3, leaf3_again};
+  rows = traitTableRows(m, doc);
+  for (const auto& row : rows) EXPECT_EQ(row.size(), columns.size());
+  EXPECT_EQ(rows[0][18], "uncertain");
+  EXPECT_EQ(rows[0][19], "0.563");  // three decimals, rounded
+  EXPECT_EQ(rows[1][18], "");       // leaf 1: imaged, not diagnosed
+  EXPECT_EQ(rows[1][19], "");
+  EXPECT_EQ(rows[2][18], "");  // leaf 2: not imaged
+  EXPECT_EQ(rows[3][18], "positive");
+  EXPECT_EQ(rows[3][19], "0.917");
+}
+
 TEST(TraitTable, UnterminatedQuoteIsAnError) {
   auto parsed = parseCsv("a,b\n\"open,1\n2,3\n");
   ASSERT_FALSE(parsed.ok());

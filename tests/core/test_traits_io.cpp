@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/file_io.h"
+#include "core/session_diagnosis.h"
 #include "tests/support/temp_dir.h"
 
 namespace phenoarm::core {
@@ -96,6 +97,51 @@ TEST(TraitsIo, BadInputIsAnErrorNamingTheFile) {
   auto missing = readTraits(tmp.path());
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().code, ErrorCode::NotFound);
+}
+
+TEST(TraitsIo, DiagnosisBlockAsDiagnoseWritesItReadsBackAndSurvivesARewrite) {
+  TempDir tmp("traits_diag");
+  ASSERT_TRUE(writeTraits(tmp.path(), sampleDocument()).ok());
+  auto fresh = readTraits(tmp.path());
+  ASSERT_TRUE(fresh.ok()) << fresh.error().message;
+  EXPECT_EQ(fresh->diagnosis.call, "not_run");  // processed, not diagnosed
+  EXPECT_FALSE(fresh->diagnosis.infected_probability.has_value());
+
+  // What 'phenoarm-cli diagnose' records: one leaf diagnosed, one image without a leaf.
+  SessionDiagnosis d;
+  d.infected_probability = 0.8126;
+  d.call = "positive";
+  d.per_leaf = {{"images/leaf_01.png", 1, 0.8754, ""}, {"images/leaf_02.png", 2, std::nullopt, "no leaf"}};
+  d.leaves_diagnosed = 1;
+  ASSERT_TRUE(writeDiagnosisBlock(tmp.path(), d, 0.1).ok());
+  const auto written = nlohmann::json::parse(*readWholeFile(tmp.path() / "results" / "traits.json"));
+  auto back = readTraits(tmp.path());
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->diagnosis.call, "positive");
+  EXPECT_EQ(back->diagnosis.infected_probability, std::optional<double>(0.8126));
+  ASSERT_EQ(back->diagnosis.per_leaf.size(), 2u);
+  EXPECT_EQ(back->diagnosis.per_leaf[0].leaf_index, std::optional<int>(1));
+  EXPECT_EQ(back->diagnosis.per_leaf[0].call, "positive");  // 0.8754 > 0.5 + 0.1
+  EXPECT_FALSE(back->diagnosis.per_leaf[1].probability.has_value());
+  EXPECT_EQ(back->diagnosis.per_leaf[1].error, "no leaf");
+  ASSERT_NE(leafDiagnosis(back->diagnosis, 1), nullptr);
+  EXPECT_EQ(leafDiagnosis(back->diagnosis, 2), nullptr);  // imaged, not diagnosed
+  EXPECT_EQ(leafDiagnosis(back->diagnosis, 3), nullptr);  // not imaged
+
+  // Read and written again (as the leaf imaging does with the traits): the block unchanged.
+  ASSERT_TRUE(writeTraits(tmp.path(), *back).ok());
+  const auto rewritten = nlohmann::json::parse(*readWholeFile(tmp.path() / "results" / "traits.json"));
+  EXPECT_EQ(rewritten.at("diagnosis"), written.at("diagnosis"));
+
+  // Older files without the block read as not run; a call that is none is refused, named.
+  auto old = parseTraits(R"({"schema": "phenoarm.traits/1", "plant": {"leaf_count": 0}})", "t.json");
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_EQ(old->diagnosis.call, "not_run");
+  auto bad = parseTraits(R"({"schema": "phenoarm.traits/1", "plant": {"leaf_count": 0},
+                             "diagnosis": {"call": "maybe"}})",
+                         "t.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("diagnosis.call"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace

@@ -112,6 +112,22 @@ TEST(Truth, UnknownInfectionIsNull) {
   EXPECT_FALSE(back->infected.has_value());
 }
 
+TEST(Truth, InfectionSeverityIsAnOptionalExtraKey) {
+  PlantTruth t = makeTruth();
+  EXPECT_FALSE(json::parse(serializeTruth(t))["plant"].contains("infection_severity"));
+  t.infected = true;
+  t.infection_severity = 0.625;  // exact in binary, so it survives the text unchanged
+  json j = json::parse(serializeTruth(t));
+  EXPECT_EQ(j["plant"]["infection_severity"], 0.625);
+  auto back = parseTruth(j.dump(), "t");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->infection_severity, std::optional<double>(0.625));
+  j["plant"].erase("infection_severity");
+  back = parseTruth(j.dump(), "t");
+  ASSERT_TRUE(back.ok());
+  EXPECT_FALSE(back->infection_severity.has_value());
+}
+
 TEST(Truth, ParsesTheSpecExample) {
   // The spec's example; it has no midrib_base, which is optional.
   auto t = parseTruth(R"({

@@ -58,6 +58,24 @@ TEST(DslrLeafPose, OpticalAxisAgainstTheNormalAtTheStandOff) {
   EXPECT_LT((R90.linear().col(2) - T.linear().col(2)).norm(), 1e-12);
 }
 
+TEST(DslrLeafPose, TiltedPoseStillAimsAtTheCentreFromTheGivenSide) {
+  LeafTargetFrame leaf;  // level, normal up, at x = 0.8
+  leaf.T_base_leaf.translation() = Eigen::Vector3d(0.8, 0.0, -0.1);
+  const Eigen::Vector3d towards(0, 0, 0.6);  // above the arm base
+  const auto T = dslrPoseAtLeafTilted(leaf, 0.2, 0, 30 * core::kRadPerDeg, towards);
+  ASSERT_TRUE(T);
+  const Eigen::Vector3d axis = T->linear().col(2);
+  EXPECT_NEAR(std::acos(-axis.dot(leaf.normal())) * core::kDegPerRad, 30, 1e-9);
+  EXPECT_LT((T->translation() + 0.2 * axis - leaf.center()).norm(), 1e-12);  // aimed at it
+  // Moved towards the arm (-x) by 0.2 sin 30 = 0.1 m, up by 0.2 cos 30.
+  EXPECT_NEAR(T->translation().x(), 0.8 - 0.1, 1e-12);
+  EXPECT_NEAR(T->translation().z(), -0.1 + 0.2 * std::cos(30 * core::kRadPerDeg), 1e-12);
+  EXPECT_NEAR(T->linear().determinant(), 1.0, 1e-12);
+  // No tilt: the untilted pose; a point on the normal gives no direction to tilt in.
+  EXPECT_TRUE(dslrPoseAtLeafTilted(leaf, 0.2, 0, 0, towards)->isApprox(dslrPoseAtLeaf(leaf, 0.2)));
+  EXPECT_FALSE(dslrPoseAtLeafTilted(leaf, 0.2, 0, 0.1, Eigen::Vector3d(0.8, 0, 1)));
+}
+
 TEST(DslrLeafPose, ReachableLeafGivesTheNominalPoseAndItsJoints) {
   // A leaf in front of the arm, away from the pot, with the keep-out moved off it: the
   // camera 200 mm above at z = 0.2 and the flange 106 mm above that lie well inside the

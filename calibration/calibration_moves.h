@@ -10,7 +10,7 @@
 #include "devices/arm/rv3sd_kinematics.h"
 #include "devices/arm/safety_volume.h"
 
-namespace phenoarm::app {
+namespace phenoarm::calib {
 
 /// One board view of the calibration plan as a flange target.
 struct CalibrationMove {
@@ -37,4 +37,4 @@ CalibrationMoves planCalibrationMoves(const std::vector<core::Pose>& T_base_dslr
                                       const devices::SafetyConfig& safety,
                                       const devices::JointVector& start);
 
-}  // namespace phenoarm::app
+}  // namespace phenoarm::calib

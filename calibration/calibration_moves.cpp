@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "app/cli/calibrate_moves.h"
+#include "calibration/calibration_moves.h"
 
 #include <cmath>
 
-namespace phenoarm::app {
+namespace phenoarm::calib {
 
 namespace {
 
@@ -71,4 +71,4 @@ CalibrationMoves planCalibrationMoves(const std::vector<core::Pose>& T_base_dslr
   return out;
 }
 
-}  // namespace phenoarm::app
+}  // namespace phenoarm::calib
