@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <atomic>
-#include <csignal>
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include <unistd.h>
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/ctrl_c.h"
 #include "calibration/calibration_store.h"
 #include "devices/acquisition/acquisition_sequencer.h"
 #include "devices/acquisition/simulated_station.h"
@@ -51,30 +49,6 @@ constexpr const char* kUsage =
     "  Ctrl-C stops the arm and keeps what was recorded, marked incomplete.\n"
     "Exit: 0 session written, 1 acquisition failed (the message says what was kept),\n"
     "      2 bad arguments or an unreachable plan.\n";
-
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "signal handler needs a lock-free flag");
-
-extern "C" void onInterrupt(int) {
-  g_interrupted = true;
-}
-
-/// Cancelled by Ctrl-C; prints the stage on one terminal line (silent when not a terminal).
-class InterruptibleProgress final : public core::Progress {
- public:
-  void report(double fraction, std::string_view stage) override {
-    if (!interactive_) return;
-    std::cerr << "\r" << static_cast<int>(fraction * 100) << "% " << stage << "\033[K"
-              << std::flush;
-  }
-  bool cancelled() const override { return g_interrupted; }
-  void finish() const {
-    if (interactive_) std::cerr << "\r\033[K" << std::flush;
-  }
-
- private:
-  bool interactive_ = ::isatty(STDERR_FILENO) != 0;
-};
 
 void printPlan(const devices::ViewPlan& plan) {
   for (const devices::PlannedView& v : plan.views) {
@@ -209,10 +183,8 @@ int acquireFromCommandLine(int argc, char** argv, const char* command, std::file
 
   devices::SequencerOptions options;
   options.settle = std::chrono::milliseconds(*settle_ms);
-  struct sigaction action {};
-  action.sa_handler = onInterrupt;
-  sigaction(SIGINT, &action, nullptr);
-  InterruptibleProgress progress;
+  catchCtrlC();
+  TerminalProgress progress;
   const devices::AcquisitionResult result = devices::acquireSession(
       arm, *camera, request, args->value("out").value_or("sessions"), options, progress);
   progress.finish();

@@ -10,7 +10,6 @@
 
 #include "app/cli/args.h"
 #include "app/cli/calibrate_report.h"
-#include "app/cli/calibrate_tof_report.h"
 #include "app/cli/commands.h"
 #include "calibration/calibration_session.h"
 #include "calibration/calibration_store.h"

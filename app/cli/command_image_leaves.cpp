@@ -1,16 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include <unistd.h>
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/ctrl_c.h"
 #include "calibration/calibration_store.h"
 #include "core/session.h"
 #include "core/thesis_mountings.h"
@@ -57,30 +55,6 @@ constexpr const char* kUsage =
     "  Ctrl-C stops the arm; every image taken so far stays listed in session.json.\n"
     "Exit: 0 at least one leaf imaged (or imaged before), 1 the run stopped or no leaf could\n"
     "      be imaged (each leaf's reason is printed), 2 bad arguments or session.\n";
-
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "signal handler needs a lock-free flag");
-
-extern "C" void onImageLeavesInterrupt(int) {
-  g_interrupted = true;
-}
-
-/// Cancelled by Ctrl-C; prints the stage on one terminal line (silent when not a terminal).
-class InterruptibleProgress final : public core::Progress {
- public:
-  void report(double fraction, std::string_view stage) override {
-    if (!interactive_) return;
-    std::cerr << "\r" << static_cast<int>(fraction * 100) << "% " << stage << "\033[K"
-              << std::flush;
-  }
-  bool cancelled() const override { return g_interrupted; }
-  void finish() const {
-    if (interactive_) std::cerr << "\r\033[K" << std::flush;
-  }
-
- private:
-  bool interactive_ = ::isatty(STDERR_FILENO) != 0;
-};
 
 void printOutcome(const devices::LeafImageOutcome& o) {
   switch (o.state) {
@@ -203,10 +177,8 @@ int runImageLeavesCommand(int argc, char** argv) {
     std::cerr << "phenoarm-cli image-leaves: " << c.error().message << "\n";
     return 1;
   }
-  struct sigaction action {};
-  action.sa_handler = onImageLeavesInterrupt;
-  sigaction(SIGINT, &action, nullptr);
-  InterruptibleProgress progress;
+  catchCtrlC();
+  TerminalProgress progress;
   const devices::LeafImagingResult result =
       devices::imageLeaves(arm, *dslr, station, session, options, progress);
   progress.finish();

@@ -2,7 +2,6 @@
 // phenoarm-cli probe: brings the gripper to one leaf centre of a processed session.
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -10,6 +9,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/ctrl_c.h"
 #include "calibration/calibration_store.h"
 #include "core/session.h"
 #include "core/traits_io.h"
@@ -49,16 +49,10 @@ constexpr const char* kUsage =
     "Exit: 0 probed (or reachable with --plan-only), 1 the arm failed, 2 bad arguments, no such\n"
     "      leaf or an unreachable leaf.\n";
 
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "signal handler needs a lock-free flag");
-extern "C" void onProbeInterrupt(int) {
-  g_interrupted = true;
-}
-
 class InterruptFlag final : public core::Progress {
  public:
   void report(double, std::string_view stage) override { std::cerr << "probe: " << stage << "\n"; }
-  bool cancelled() const override { return g_interrupted; }
+  bool cancelled() const override { return ctrlCPressed(); }
 };
 
 std::string mm(const Eigen::Vector3d& p) {
@@ -193,13 +187,11 @@ int runProbeCommand(int argc, char** argv) {
   }
 
   // Ctrl-C sets a flag; this watcher turns it into a stop of the running move.
-  struct sigaction action {};
-  action.sa_handler = onProbeInterrupt;
-  sigaction(SIGINT, &action, nullptr);
+  catchCtrlC();
   std::atomic<bool> done{false};
   std::thread watcher([&] {
     while (!done) {
-      if (g_interrupted) {
+      if (ctrlCPressed()) {
         arm.requestStop();
         break;
       }

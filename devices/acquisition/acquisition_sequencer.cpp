@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "devices/acquisition/acquisition_sequencer.h"
+#include "devices/acquisition/watched_motion.h"
 
-#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <ctime>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -24,7 +23,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr std::chrono::milliseconds kCancelPoll{10};
 
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -39,46 +37,6 @@ bool isIsoUtc(const std::string& s) {
     if (p == 'd' ? !std::isdigit(static_cast<unsigned char>(s[i])) : s[i] != p) return false;
   }
   return true;
-}
-
-// The failures after which the driver has closed the connection and reconnects: a silent or
-// lost connection, or a reply it could not decode. A Timeout on a motion command leaves the
-// controller's state as unknown as a garbled reply does, and the retry sends the same checked
-// target again, so all three are retried alike; a persistent cause (a wrong service on the
-// port) fails again at the reconnect with the same Protocol message.
-bool retryable(ErrorCode code) {
-  return code == ErrorCode::Timeout || code == ErrorCode::Io || code == ErrorCode::Protocol;
-}
-
-/// Arm::moveTo with a helper thread that turns progress.cancelled() into Arm::requestStop()
-/// while the move runs (it is the only Arm call allowed from another thread).
-core::Status watchedMove(Arm& arm, const core::Pose& target, const MoveOptions& options,
-                         core::Progress& progress) {
-  std::atomic<bool> done{false};
-  std::thread watcher([&] {
-    // One request is enough: it latches until the next acquisition clears it.
-    while (!done) {
-      if (progress.cancelled()) {
-        arm.requestStop();
-        break;
-      }
-      std::this_thread::sleep_for(kCancelPoll);
-    }
-  });
-  core::Status s = arm.moveTo(target, options);
-  done = true;
-  watcher.join();
-  return s;
-}
-
-/// Sleeps `d`, returning false early when cancelled.
-bool settle(std::chrono::milliseconds d, core::Progress& progress) {
-  const auto end = Clock::now() + d;
-  while (Clock::now() < end) {
-    if (progress.cancelled()) return false;
-    std::this_thread::sleep_for(std::min<Clock::duration>(kCancelPoll, end - Clock::now()));
-  }
-  return !progress.cancelled();
 }
 
 /// The session being recorded in its .partial folder.
@@ -230,7 +188,7 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
     move.configuration = view.configuration;
     auto t0 = Clock::now();
     core::Status moved = watchedMove(arm, view.T_base_flange, move, progress);
-    for (int attempt = 0; !moved && retryable(moved.error().code) && attempt < options.retries &&
+    for (int attempt = 0; !moved && isRetryableArmError(moved.error().code) && attempt < options.retries &&
                           !progress.cancelled();
          ++attempt) {
       ++result.retries_used;
@@ -247,7 +205,7 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
     if (progress.cancelled()) return cancelled("at " + label);
     report(0.4, "settling");
     t0 = Clock::now();
-    if (!settle(options.settle, progress)) return cancelled("while settling at " + label);
+    if (!settleUnlessCancelled(options.settle, progress)) return cancelled("while settling at " + label);
     timing.settle_s = secondsSince(t0);
 
     // The reached pose, the frame, and the pose again: the arm must not move in between.
@@ -261,7 +219,7 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
                                                          before.error().message));
     t0 = Clock::now();
     auto frame = camera.capture();
-    for (int attempt = 0; !frame && retryable(frame.error().code) && attempt < options.retries;
+    for (int attempt = 0; !frame && isRetryableArmError(frame.error().code) && attempt < options.retries;
          ++attempt) {
       ++result.retries_used;
       frame = camera.capture();

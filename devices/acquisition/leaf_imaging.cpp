@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "devices/acquisition/leaf_imaging.h"
+#include "devices/acquisition/watched_motion.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cstdio>
-#include <thread>
 
 #include "core/file_io.h"
 #include "core/image_io.h"
@@ -19,57 +18,10 @@ namespace phenoarm::devices {
 namespace fs = std::filesystem;
 using core::ErrorCode;
 using core::makeError;
-using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr std::chrono::milliseconds kCancelPoll{10};
 constexpr const char* kPurpose = "diagnosis";
-
-// As the acquisition sequencer: these leave the driver's connection closed, and it reconnects.
-bool retryable(ErrorCode code) {
-  return code == ErrorCode::Timeout || code == ErrorCode::Io || code == ErrorCode::Protocol;
-}
-
-/// Arm::moveTo with a helper thread turning progress.cancelled() into Arm::requestStop() (the
-/// one Arm call allowed from another thread), as acquireSession does.
-core::Status watchedMove(Arm& arm, const core::Pose& target, const MoveOptions& options,
-                         core::Progress& progress) {
-  std::atomic<bool> done{false};
-  std::thread watcher([&] {
-    while (!done) {
-      if (progress.cancelled()) {
-        arm.requestStop();
-        break;
-      }
-      std::this_thread::sleep_for(kCancelPoll);
-    }
-  });
-  core::Status s = arm.moveTo(target, options);
-  done = true;
-  watcher.join();
-  return s;
-}
-
-core::Status movedWithRetries(Arm& arm, const core::Pose& target, const MoveOptions& options,
-                              int retries, core::Progress& progress) {
-  core::Status moved = watchedMove(arm, target, options, progress);
-  for (int attempt = 0;
-       !moved && retryable(moved.error().code) && attempt < retries && !progress.cancelled();
-       ++attempt)
-    moved = watchedMove(arm, target, options, progress);
-  return moved;
-}
-
-/// Sleeps `d`, returning false early when cancelled.
-bool settle(std::chrono::milliseconds d, core::Progress& progress) {
-  const auto end = Clock::now() + d;
-  while (Clock::now() < end) {
-    if (progress.cancelled()) return false;
-    std::this_thread::sleep_for(std::min<Clock::duration>(kCancelPoll, end - Clock::now()));
-  }
-  return !progress.cancelled();
-}
 
 double angleDeg(const core::Pose& a, const core::Pose& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * core::kDegPerRad;
@@ -305,7 +257,7 @@ LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station
     move.configuration = configurationOf(*plan.joints);
     moved_any = true;
     const core::Status moved =
-        movedWithRetries(arm, plan.T_base_flange, move, options.retries, progress);
+        watchedMoveWithRetries(arm, plan.T_base_flange, move, options.retries, progress);
     if (!moved) {
       if (moved.error().code == ErrorCode::Cancelled || progress.cancelled())
         return cancelled("while moving to " + label + " (" + moved.error().message + ")");
@@ -317,7 +269,7 @@ LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station
           makeError(moved.error().code, label + ": the move failed: " + moved.error().message));
     }
     report(0.5, "settling");
-    if (!settle(options.settle, progress)) return cancelled("while settling at " + label);
+    if (!settleUnlessCancelled(options.settle, progress)) return cancelled("while settling at " + label);
 
     report(0.6, "capturing");
     auto before = arm.readPose();
@@ -325,7 +277,7 @@ LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station
       return stopWith(makeError(before.error().code, label + ": reading the reached pose failed: " +
                                                          before.error().message));
     auto image = dslr.capture();
-    for (int attempt = 0; !image && retryable(image.error().code) && attempt < options.retries;
+    for (int attempt = 0; !image && isRetryableArmError(image.error().code) && attempt < options.retries;
          ++attempt)
       image = dslr.capture();
     if (!image) {
@@ -396,7 +348,7 @@ LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station
     } else if (path.problem != ViewProblem::None) {
       result.warnings.push_back("Not moved back to the start pose: its joint path is unsafe (" +
                                 path.message + "); move the arm out of the plant by hand.");
-    } else if (auto s = movedWithRetries(arm, *start_pose, back, options.retries, progress); !s) {
+    } else if (auto s = watchedMoveWithRetries(arm, *start_pose, back, options.retries, progress); !s) {
       if (s.error().code == ErrorCode::Cancelled || progress.cancelled())
         return cancelled("while moving back to the start pose");
       result.warnings.push_back("Moving back to the start pose failed: " + s.error().message);
