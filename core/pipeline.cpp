@@ -122,6 +122,10 @@ Result<TraitsDocument> processSession(const std::filesystem::path& dir, const Pi
   if (!session) return session.error();
   auto output = runPipeline(*session, params, progress);
   if (!output) return output.error();
+  // The diagnosis comes from the leaf images, which reprocessing the 3D data leaves alone:
+  // keep it rather than reset it to not_run (an unreadable old file has nothing to keep).
+  if (auto previous = readTraits(dir); previous && previous->diagnosis.call != "not_run")
+    output->traits.diagnosis = previous->diagnosis;
   if (auto st = writeLabelledCloudPcd(dir / "results" / "segmented.pcd", output->segmented); !st) return st.error();
   if (auto st = writeTraits(dir, output->traits); !st) return st.error();
   return std::move(output->traits);

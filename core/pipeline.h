@@ -58,8 +58,9 @@ Result<PipelineOutput> runPipeline(const LoadedSession& session, const PipelineP
                                    Progress& progress);
 
 /// Loads the session in `dir`, runs the pipeline and writes results/traits.json and
-/// results/segmented.pcd (each atomically; raw data is never touched). Fails when the
-/// session cannot be read or the results cannot be written.
+/// results/segmented.pcd (each atomically; raw data is never touched). A diagnosis already in
+/// traits.json (from the leaf images) is kept. Fails when the session cannot be read or the
+/// results cannot be written.
 Result<TraitsDocument> processSession(const std::filesystem::path& dir, const PipelineParams& params,
                                       Progress& progress);
 

@@ -110,6 +110,38 @@ TEST(TraitStore, ExportEqualsTheTraitTableOfTheSameSessions) {
   EXPECT_EQ(exportAll(tmp.path() / "traits.sqlite"), expected);
 }
 
+TEST(ProcessSession, ReprocessingKeepsTheDiagnosisOfTheLeafImages) {
+  // The diagnosis is made from the leaf images, not the 3D data: a new pipeline run must not
+  // reset it to not_run (it once did, losing the call until 'diagnose' ran again).
+  TempDir tmp("reprocess_diag");
+  devices::sim::SimulatedSessionParams params;
+  params.plant.stage = devices::sim::GrowthStage::V2;
+  NullProgress progress;
+  auto dir = devices::sim::simulateSession(params, 6, tmp.path(), "2026-12-14T10:00:00Z", progress);
+  ASSERT_TRUE(dir.ok()) << dir.error().message;
+  auto first = processSession(*dir, PipelineParams{}, progress);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_EQ(first->diagnosis.call, "not_run");
+  TraitsDocument diagnosed = *first;
+  diagnosed.diagnosis.call = "positive";
+  diagnosed.diagnosis.infected_probability = 0.93;
+  diagnosed.diagnosis.per_leaf.push_back({2, "images/leaf_00.png", 0.93, "positive", ""});
+  ASSERT_TRUE(writeTraits(*dir, diagnosed).ok());
+
+  PipelineParams changed;
+  changed.statistical_outliers.k = 12;  // reprocessed with other parameters
+  auto again = processSession(*dir, changed, progress);
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  auto read = readTraits(*dir);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_EQ(read->diagnosis.call, "positive");
+  ASSERT_TRUE(read->diagnosis.infected_probability.has_value());
+  EXPECT_DOUBLE_EQ(*read->diagnosis.infected_probability, 0.93);
+  ASSERT_EQ(read->diagnosis.per_leaf.size(), 1u);
+  EXPECT_EQ(read->diagnosis.per_leaf[0].leaf_index, 2);
+  EXPECT_EQ(read->parameters["statistical_outliers"]["k"], 12) << "the traits themselves are new";
+}
+
 TEST(TraitStore, SimulatedAndProcessedSessionExportsAsTheTable) {
   TempDir tmp("store_sim");
   devices::sim::SimulatedSessionParams params;
