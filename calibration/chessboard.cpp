@@ -14,4 +14,11 @@ std::vector<cv::Point3f> ChessboardSpec::objectPoints() const {
   return pts;
 }
 
+std::string ChessboardSpec::unusableBecause(const std::string& example) const {
+  if (inner_cols >= 3 && inner_rows >= 3 && (inner_cols + inner_rows) % 2 == 1 && square_m > 0) return {};
+  return "chessboard " + std::to_string(inner_cols) + " x " + std::to_string(inner_rows) +
+         " inner corners cannot be used: give at least 3 x 3 corners, one count odd and one even (e.g. " +
+         example + ") so the corner order is unambiguous, and a positive square size";
+}
+
 }  // namespace phenoarm::calib

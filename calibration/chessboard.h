@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,6 +23,9 @@ struct ChessboardSpec {
   /// The inner corners in the board frame (metres), row by row, as findChessboardCorners lists
   /// them.
   std::vector<cv::Point3f> objectPoints() const;
+  /// Empty when the board can be used; otherwise why not and what to give instead (`example`
+  /// names a good corner count, e.g. "9 x 6").
+  std::string unusableBecause(const std::string& example) const;
   /// The board centre in the board frame (metres).
   cv::Point3d centre() const {
     return {0.5 * (inner_cols - 1) * square_m, 0.5 * (inner_rows - 1) * square_m, 0.0};

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibration/dslr_hand_eye.h"
 
+#include "core/pose.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,24 +84,6 @@ core::Pose solveHandEye(const HandEyeInput& in, cv::HandEyeCalibrationMethod met
   return X;
 }
 
-// Mean of rigid poses: mean translation, rotation from the sign-aligned quaternion mean (good
-// for the small spreads compared here).
-core::Pose meanPose(const std::vector<core::Pose>& poses) {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();
-  const Eigen::Quaterniond ref(poses.front().linear());
-  for (const core::Pose& T : poses) {
-    t += T.translation();
-    Eigen::Quaterniond qi(T.linear());
-    if (qi.dot(ref) < 0) qi.coeffs() = -qi.coeffs();
-    q += qi.coeffs();
-  }
-  core::Pose mean = core::Pose::Identity();
-  mean.translation() = t / static_cast<double>(poses.size());
-  mean.linear() = Eigen::Quaterniond(q.normalized()).toRotationMatrix();
-  return mean;
-}
-
 // Board-centre distance (m) and rotation angle (rad) between two board poses.
 std::pair<double, double> boardPoseDifference(const core::Pose& a, const core::Pose& b,
                                               const Eigen::Vector3d& centre) {
@@ -123,7 +107,7 @@ void solveMethod(HandEyeMethodResult& r, cv::HandEyeCalibrationMethod method,
   }
   std::vector<core::Pose> boards;
   for (std::size_t i = 0; i < n; ++i) boards.push_back(arm[i] * r.T_flange_dslr * T_dslr_board[i]);
-  const core::Pose mean = meanPose(boards);
+  const core::Pose mean = core::meanRigidPose(boards);
   double st = 0, sr = 0, lt = 0, lr = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto [dt, dr] = boardPoseDifference(boards[i], mean, centre);
@@ -139,7 +123,7 @@ void solveMethod(HandEyeMethodResult& r, cv::HandEyeCalibrationMethod method,
       if (j != i) others.push_back(arm[j] * X * T_dslr_board[j]);
     }
     const auto [lt_i, lr_i] =
-        boardPoseDifference(arm[i] * X * T_dslr_board[i], meanPose(others), centre);
+        boardPoseDifference(arm[i] * X * T_dslr_board[i], core::meanRigidPose(others), centre);
     lt += lt_i * lt_i;
     lr += lr_i * lr_i;
   }
@@ -196,15 +180,8 @@ MountingCalibration DslrHandEyeResult::bestMounting(const std::string& date) con
 core::Result<DslrHandEyeResult> calibrateDslrHandEye(const std::vector<BoardImage>& images,
                                                      const DslrHandEyeParams& params) {
   const ChessboardSpec& board = params.board;
-  if (board.inner_cols < 3 || board.inner_rows < 3 ||
-      (board.inner_cols + board.inner_rows) % 2 == 0 || !(board.square_m > 0)) {
-    return core::makeError(core::ErrorCode::InvalidInput,
-                           "chessboard " + std::to_string(board.inner_cols) + " x " +
-                               std::to_string(board.inner_rows) +
-                               " inner corners cannot be used: give at least 3 x 3 corners, one "
-                               "count odd and one even (e.g. 9 x 6) so the corner order is "
-                               "unambiguous, and a positive square size");
-  }
+  if (const std::string why = board.unusableBecause("9 x 6"); !why.empty())
+    return core::makeError(core::ErrorCode::InvalidInput, why);
   DslrHandEyeResult result;
   std::vector<std::vector<cv::Point2f>> image_points;
   std::vector<core::Pose> arm;

@@ -66,7 +66,7 @@ void evaluate(TofHandEyeMethodResult& r, const Solver& solve, const std::vector<
   }
   std::vector<core::Pose> in_base;
   for (std::size_t i = 0; i < n; ++i) in_base.push_back(arm[i] * r.T_flange_tof * boards[i]);
-  const core::Pose mean = meanRigidPose(in_base);
+  const core::Pose mean = core::meanRigidPose(in_base);
   double st = 0, sr = 0, lt = 0, lr = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const auto [dt, dr] = difference(in_base[k], mean, centre);
@@ -78,7 +78,7 @@ void evaluate(TofHandEyeMethodResult& r, const Solver& solve, const std::vector<
     const core::Pose X = solve(rest);
     std::vector<core::Pose> others;
     for (std::size_t j : rest) others.push_back(arm[j] * X * boards[j]);
-    const auto [lt_k, lr_k] = difference(arm[k] * X * boards[k], meanRigidPose(others), centre);
+    const auto [lt_k, lr_k] = difference(arm[k] * X * boards[k], core::meanRigidPose(others), centre);
     lt += lt_k * lt_k;
     lr += lr_k * lr_k;
   }
@@ -114,15 +114,8 @@ MountingCalibration TofHandEyeResult::bestMounting(const std::string& date,
 core::Result<TofHandEyeResult> calibrateTofHandEye(const std::vector<TofBoardFrame>& frames,
                                                    const TofHandEyeParams& params) {
   const ChessboardSpec& board = params.board;
-  if (board.inner_cols < 3 || board.inner_rows < 3 ||
-      (board.inner_cols + board.inner_rows) % 2 == 0 || !(board.square_m > 0)) {
-    return core::makeError(core::ErrorCode::InvalidInput,
-                           "chessboard " + std::to_string(board.inner_cols) + " x " +
-                               std::to_string(board.inner_rows) +
-                               " inner corners cannot be used: give at least 3 x 3 corners, one "
-                               "count odd and one even (e.g. 5 x 4) so the corner order is "
-                               "unambiguous, and a positive square size");
-  }
+  if (const std::string why = board.unusableBecause("5 x 4"); !why.empty())
+    return core::makeError(core::ErrorCode::InvalidInput, why);
   TofHandEyeResult result;
   std::vector<core::Pose> arm, boards;
   for (const TofBoardFrame& f : frames) {

@@ -43,22 +43,6 @@ std::pair<core::Pose, core::Pose> apply(const core::Pose& X, const core::Pose& B
 
 }  // namespace
 
-core::Pose meanRigidPose(const std::vector<core::Pose>& poses) {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();
-  const Eigen::Quaterniond ref(poses.front().linear());
-  for (const core::Pose& T : poses) {
-    t += T.translation();
-    Eigen::Quaterniond qi(T.linear());
-    if (qi.dot(ref) < 0) qi.coeffs() = -qi.coeffs();
-    q += qi.coeffs();
-  }
-  core::Pose mean = core::Pose::Identity();
-  mean.translation() = t / static_cast<double>(poses.size());
-  mean.linear() = Eigen::Quaterniond(q.normalized()).toRotationMatrix();
-  return mean;
-}
-
 JointHandEyeResult solveJointHandEye(const std::vector<BoardCornerView>& views,
                                      const core::Pose& X0) {
   JointHandEyeResult out;

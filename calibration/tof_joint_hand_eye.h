@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "core/pose.h"
 #include "core/types.h"
 
 namespace phenoarm::calib {
@@ -35,8 +36,5 @@ struct JointHandEyeResult {
 JointHandEyeResult solveJointHandEye(const std::vector<BoardCornerView>& views,
                                      const core::Pose& X0);
 
-/// Mean of rigid poses: mean translation, rotation from the sign-aligned quaternion mean (good
-/// for the small spreads averaged here).
-core::Pose meanRigidPose(const std::vector<core::Pose>& poses);
 
 }  // namespace phenoarm::calib

@@ -3,6 +3,7 @@
 
 #include "core/units.h"
 
+#include <Eigen/Geometry>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -166,6 +167,22 @@ Result<Pose> poseFromRowMajor(const std::array<double, 16>& m, double tolerance)
   T.linear() = R;
   T.translation() = M.topRightCorner<3, 1>();
   return T;
+}
+
+Pose meanRigidPose(const std::vector<Pose>& poses) {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  const Eigen::Quaterniond ref(poses.front().linear());
+  for (const Pose& T : poses) {
+    t += T.translation();
+    Eigen::Quaterniond qi(T.linear());
+    if (qi.dot(ref) < 0) qi.coeffs() = -qi.coeffs();
+    q += qi.coeffs();
+  }
+  Pose mean = Pose::Identity();
+  mean.translation() = t / static_cast<double>(poses.size());
+  mean.linear() = Eigen::Quaterniond(q.normalized()).toRotationMatrix();
+  return mean;
 }
 
 }  // namespace phenoarm::core

@@ -4,6 +4,7 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/result.h"
 #include "core/types.h"
@@ -39,5 +40,9 @@ std::array<double, 16> poseToRowMajor(const Pose& T);
 /// transform (rotation not orthonormal within `tolerance`, determinant not +1, last row not
 /// 0 0 0 1, or a non-finite value); the message says which.
 Result<Pose> poseFromRowMajor(const std::array<double, 16>& m, double tolerance = 1e-4);
+
+/// Mean of rigid poses (not empty): mean translation, rotation from the sign-aligned quaternion
+/// mean (good for the small spreads of calibration residuals).
+Pose meanRigidPose(const std::vector<Pose>& poses);
 
 }  // namespace phenoarm::core

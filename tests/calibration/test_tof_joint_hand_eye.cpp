@@ -43,7 +43,7 @@ TEST(TofJointHandEye, MeanRigidPoseOfIdenticalPosesIsThatPose) {
   T.linear() =
       Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.2, 0.9, -0.3).normalized()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(1, 2, 3);
-  EXPECT_LT((meanRigidPose({T, T, T}).matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((core::meanRigidPose({T, T, T}).matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 }  // namespace
