@@ -61,6 +61,12 @@ add_test(NAME CliLeafImaging COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_c
          $<TARGET_FILE:phenoarm-cli> $<TARGET_FILE:melfa-sim>)
 set_tests_properties(CliLeafImaging PROPERTIES TIMEOUT 300)
 
+# Training from sessions and the diagnosis against ELISA results (train --sessions,
+# evaluate-diagnosis from traits.json and with --model, refusals), against melfa-sim.
+add_test(NAME CliEvaluateDiagnosis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_evaluate_diagnosis.sh
+         $<TARGET_FILE:phenoarm-cli> $<TARGET_FILE:melfa-sim>)
+set_tests_properties(CliEvaluateDiagnosis PROPERTIES TIMEOUT 300)
+
 # DSLR hand-eye calibration against melfa-sim (known mounting recovered, refusals, arm alarm).
 add_test(NAME CliCalibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_calibrate.sh
          $<TARGET_FILE:phenoarm-cli> $<TARGET_FILE:melfa-sim>)

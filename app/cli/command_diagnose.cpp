@@ -9,10 +9,10 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/diagnosis_inputs.h"
 #include "app/cli/leaf_image_files.h"
 #include "core/diagnosis.h"
 #include "core/diagnosis_model_json.h"
-#include "core/image_io.h"
 #include "core/session_diagnosis.h"
 
 namespace phenoarm::app {
@@ -31,6 +31,7 @@ constexpr const char* kUsage =
     "  P017_leaf2_day3.png is plant P017) are combined into one call per plant over all the\n"
     "  arguments (all its leaves and sampling days, each weighted equally, by the mean log\n"
     "  posterior); images whose name has no '_' get no plant call.\n"
+    "  A folder without leaf images stands for the session folders inside it.\n"
     "  A session folder (with session.json) contributes the images 'image-leaves' recorded\n"
     "  (purpose \"diagnosis\"): they are combined into the plant's call the same way, and the\n"
     "  diagnosis block of its results/traits.json is written (infected_probability, call\n"
@@ -38,11 +39,6 @@ constexpr const char* kUsage =
     "  Exit code 0; 1 when some images could not be diagnosed (each is listed with the\n"
     "  reason); 2 on a usage or input error (missing path, a folder without images, a\n"
     "  malformed model file).\n";
-
-struct Input {
-  fs::path file;
-  int label = -1;  ///< class index of the model when the folder names it, else -1
-};
 
 std::string fmt(const char* spec, double v) {
   char text[64];
@@ -122,39 +118,18 @@ int runDiagnoseCommand(int argc, char** argv) {
   const auto positive = static_cast<std::size_t>(
       std::find(classes.begin(), classes.end(), model->positive_class) - classes.begin());
 
-  std::vector<Input> inputs;
-  std::vector<fs::path> sessions;
-  std::error_code ec;
-  for (const std::string& arg : args->positional()) {
-    if (fs::is_directory(arg, ec) && fs::exists(fs::path(arg) / "session.json", ec)) {
-      sessions.push_back(arg);
-    } else if (fs::is_regular_file(arg, ec)) {
-      inputs.push_back({arg, -1});
-    } else if (fs::is_directory(arg, ec)) {
-      const std::size_t before = inputs.size();
-      for (const auto& f : listLeafImages(arg)) inputs.push_back({f, -1});
-      for (std::size_t c = 0; c < classes.size(); ++c) {
-        for (const auto& f : listLeafImages(fs::path(arg) / classes[c]))
-          inputs.push_back({f, static_cast<int>(c)});
-      }
-      if (inputs.size() == before) {
-        return fail(arg + " holds no leaf images (PNG, JPEG, TIFF), directly or in class "
-                          "subfolders (healthy/, infected/)");
-      }
-    } else {
-      return fail(arg + " does not exist; give leaf image files or folders of them");
-    }
-  }
+  auto collected = collectDiagnosisInputs(args->positional(), classes);
+  if (!collected) return fail(collected.error().message);
+  const std::vector<DiagnosisImage>& inputs = collected->images;
+  const std::vector<fs::path>& sessions = collected->sessions;
 
   long failed = 0, labelled = 0, correct = 0, tp = 0, fn = 0, fp = 0, tn = 0;
   std::map<std::string, std::vector<core::LeafDiagnosis>> by_plant;
   std::map<std::string, std::vector<int>> plant_labels;
   for (const auto& in : inputs) {
-    auto img = core::readImage(in.file);
-    auto leaf = img ? core::diagnoseLeaf(*model, *img) : core::Result<core::LeafDiagnosis>(img.error());
+    auto leaf = diagnoseImageFile(*model, in.file);
     if (!leaf) {
-      std::cout << in.file.string() << "  not diagnosed: " << (img ? "" : "unreadable: ")
-                << leaf.error().message << "\n";
+      std::cout << in.file.string() << "  not diagnosed: " << leaf.error().message << "\n";
       ++failed;
       continue;
     }

@@ -9,6 +9,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "core/batch_statistics.h"
+#include "core/elisa_results.h"
 #include "core/file_io.h"
 #include "core/ols_effect_test.h"
 #include "core/trait_observations.h"
@@ -18,7 +19,8 @@ namespace phenoarm::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: phenoarm-cli stats --csv TRAITS.csv [--labels ELISA.csv] [--trait NAME] [--leaf K]\n"
+    "usage: phenoarm-cli stats --csv TRAITS.csv [--labels ELISA.csv [--threshold OD]]\n"
+    "                          [--trait NAME] [--leaf K]\n"
     "                          [--days date|dai] [--bins N | --bin-width W] [--histogram]\n"
     "  Prints the batch statistics (per batch and treatment) of one trait of a table written by\n"
     "  'phenoarm-cli export', and the infection effect test: ordinary least squares of\n"
@@ -26,8 +28,10 @@ constexpr const char* kUsage =
     "  --trait    stem_height (default), plant_height, stem_diameter, leaf_count, leaf_length,\n"
     "             leaf_width or leaf_area (leaf traits: one observation per leaf)\n"
     "  --leaf K   leaf traits only: just leaf K (bottom = 1)\n"
-    "  --labels   CSV with columns plant_id,infected (e.g. ELISA calls); without it the table's\n"
-    "             diagnosis column is used when it has one\n"
+    "  --labels   CSV with columns plant_id,infected (e.g. ELISA calls), or the plate reader's\n"
+    "             OD405 table (plant id and OD405 columns, as 'phenoarm-cli evaluate-diagnosis\n"
+    "             --elisa' reads it), infected at or above --threshold (default 0.20); without\n"
+    "             it the table's diagnosis column is used when it has one\n"
     "  --days     date: sampling day = session date minus the batch's first date (default);\n"
     "             dai: the days_after_inoculation column\n"
     "  --bins N   histogram bins over each group's range (default 10); --bin-width W in the\n"
@@ -121,9 +125,10 @@ void printEffectTest(const core::OlsFit& fit, const std::string& column) {
 
 int runStatsCommand(int argc, char** argv) {
   int exit_code = 0;
-  auto args = parseCommandArgs(argc, argv, "stats", kUsage,
-                               {"csv", "labels", "trait", "leaf", "days", "bins", "bin-width"},
-                               {"histogram"}, exit_code);
+  auto args =
+      parseCommandArgs(argc, argv, "stats", kUsage,
+                       {"csv", "labels", "threshold", "trait", "leaf", "days", "bins", "bin-width"},
+                       {"histogram"}, exit_code);
   if (!args) return exit_code;
   auto fail = [](const std::string& message) {
     std::cerr << "phenoarm-cli stats: " << message << "\n";
@@ -161,11 +166,15 @@ int runStatsCommand(int argc, char** argv) {
     }
   }
 
+  auto threshold = args->number("threshold", core::kDefaultElisaThreshold, 0.0, 10.0);
+  if (!threshold) return fail(threshold.error().message);
+  if (args->has("threshold") && !args->has("labels"))
+    return fail("--threshold applies to an OD405 table given with --labels");
   std::optional<core::InfectionLabels> labels;
   if (auto path = args->value("labels")) {
     auto text = core::readWholeFile(*path);
     if (!text) return fail(text.error().message);
-    auto parsed = core::parseInfectionLabels(*text, *path);
+    auto parsed = core::parseInfectionLabelsOrElisa(*text, *path, *threshold);
     if (!parsed) return fail(parsed.error().message);
     labels = std::move(*parsed);
   }

@@ -39,12 +39,17 @@ int runCalibrationInitCommand(int argc, char** argv);
 /// `phenoarm-cli calibrate dslr|tof --arm HOST:PORT --out FILE ...`: DSLR or ToF hand-eye calibration.
 int runCalibrateCommand(int argc, char** argv);
 
-/// `phenoarm-cli train --images DIR --out MODEL.json ...`: trains the leaf diagnosis.
+/// `phenoarm-cli train --images DIR | --sessions SESSION_DIR... --labels ELISA.csv|truth
+/// --out MODEL.json ...`: trains the leaf diagnosis.
 int runTrainCommand(int argc, char** argv);
 
 /// `phenoarm-cli diagnose --model MODEL.json IMAGE_DIR_OR_SESSION...`: per leaf and per plant
 /// calls; for a session folder also its traits.json diagnosis block.
 int runDiagnoseCommand(int argc, char** argv);
+
+/// `phenoarm-cli evaluate-diagnosis --elisa ELISA.csv [--model MODEL.json] SESSION_DIR...`:
+/// per-plant diagnosis calls against ELISA OD405 results (confusion matrix, accuracy).
+int runEvaluateDiagnosisCommand(int argc, char** argv);
 
 /// `phenoarm-cli image-leaves SESSION_DIR --arm HOST:PORT [--leaves N] ...`: DSLR images of
 /// the top leaves of a processed session, for the diagnosis.

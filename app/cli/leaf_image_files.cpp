@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "core/session.h"
+
 namespace phenoarm::app {
 
 bool isLeafImageFile(const std::filesystem::path& path) {
@@ -27,6 +29,19 @@ std::string plantIdOfImage(const std::filesystem::path& path) {
   const std::string name = path.filename().string();
   const auto cut = name.find('_');
   return cut == std::string::npos || cut == 0 ? std::string() : name.substr(0, cut);
+}
+
+core::Result<SessionLeafImages> sessionLeafImages(const std::filesystem::path& session_dir) {
+  auto manifest = core::readSessionManifest(session_dir);
+  if (!manifest) return manifest.error();
+  SessionLeafImages out;
+  out.session_id = manifest->id;
+  out.plant_id = manifest->plant.id;
+  for (const core::ImageRecord& r : manifest->images) {
+    // The purpose core::diagnoseSessionImages reads (session format, images entries).
+    if (r.purpose == "diagnosis") out.files.push_back(session_dir / r.file);
+  }
+  return out;
 }
 
 }  // namespace phenoarm::app

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/result.h"
+
 namespace phenoarm::app {
 
 /// True for the file extensions core::readImage reads as leaf images: .png, .jpg, .jpeg,
@@ -18,5 +20,16 @@ std::vector<std::filesystem::path> listLeafImages(const std::filesystem::path& f
 /// The plant a leaf image names by the convention PLANTID_anything.ext: the file name up to
 /// its first '_'. Empty when the name has no '_' or starts with one (the image names no plant).
 std::string plantIdOfImage(const std::filesystem::path& path);
+
+/// A session's leaf images for the diagnosis, as 'phenoarm-cli image-leaves' records them.
+struct SessionLeafImages {
+  std::string session_id;
+  std::string plant_id;                      ///< session.json's plant.id
+  std::vector<std::filesystem::path> files;  ///< purpose "diagnosis", acquisition order, full paths
+};
+
+/// Reads `<session_dir>/session.json` and lists its images with purpose "diagnosis" (the
+/// session format's images entries; possibly none). Fails as core::readSessionManifest does.
+core::Result<SessionLeafImages> sessionLeafImages(const std::filesystem::path& session_dir);
 
 }  // namespace phenoarm::app

@@ -22,8 +22,10 @@ constexpr const char* kUsage =
     "  evaluate   compare results with the truth of simulated sessions\n"
     "  simulate-leaves  write a labelled folder of simulated DSLR leaf images\n"
     "  train      train the leaf diagnosis (texture + naive Bayes) from a labelled image folder\n"
+    "             or from imaged sessions labelled by ELISA\n"
     "  image-leaves  DSLR images of the top leaves of a processed session (for the diagnosis)\n"
     "  diagnose   call leaf images and plants healthy or infected with a trained model\n"
+    "  evaluate-diagnosis  compare per-plant diagnosis calls with ELISA OD405 results\n"
     "  probe      bring the gripper to a leaf centre of a processed session (approach along the normal)\n"
     "Run 'phenoarm-cli COMMAND --help' for the options of a command.\n";
 
@@ -53,6 +55,8 @@ int main(int argc, char** argv) {
   if (command == "train") return phenoarm::app::runTrainCommand(argc, argv);
   if (command == "image-leaves") return phenoarm::app::runImageLeavesCommand(argc, argv);
   if (command == "diagnose") return phenoarm::app::runDiagnoseCommand(argc, argv);
+  if (command == "evaluate-diagnosis")
+    return phenoarm::app::runEvaluateDiagnosisCommand(argc, argv);
   if (command == "probe") return phenoarm::app::runProbeCommand(argc, argv);
   std::cerr << "phenoarm-cli: unknown command '" << command << "'\n" << kUsage;
   return 2;
