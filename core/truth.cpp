@@ -45,6 +45,7 @@ std::string serializeTruth(const PlantTruth& truth) {
   ordered_json j;
   j["schema"] = kTruthSchema;
   j["source"] = truth.source;
+  if (truth.simulation_seed) j["simulation_seed"] = *truth.simulation_seed;
   ordered_json plant = {{"leaf_count", truth.leaf_count},
                         {"stem_height_mm", truth.stem_height_m * kMmPerM},
                         {"plant_height_mm", truth.plant_height_m * kMmPerM},
@@ -80,6 +81,13 @@ Result<PlantTruth> parseTruth(const std::string& text, const std::string& origin
   const json& j = *doc;
   PlantTruth truth;
   truth.source = in.string(j, "", "source");
+  if (const auto it = j.find("simulation_seed"); it != j.end()) {
+    if (!it->is_number_unsigned())
+      return makeError(ErrorCode::InvalidInput,
+                       origin + ": simulation_seed must be a whole number >= 0 (the simulator's "
+                       "seed); fix or remove it.");
+    truth.simulation_seed = it->get<std::uint64_t>();
+  }
   const json& plant = in.object(j, "", "plant", true);
   truth.leaf_count = in.integer(plant, "plant", "leaf_count", true).value_or(0);
   truth.stem_height_m = in.number(plant, "plant", "stem_height_mm", true) / kMmPerM;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -37,6 +38,9 @@ struct PlantTruth {
   /// 0..1, how strong the simulated mosaic symptoms are (extra key "infection_severity" of
   /// "plant", written when set): what the simulated DSLR renders on an infected plant's leaves.
   std::optional<double> infection_severity;
+  /// The seed sim::generateMaizePlant made the plant from (extra key "simulation_seed",
+  /// written when set): the simulated DSLR draws the same plant's meshes again from it.
+  std::optional<std::uint64_t> simulation_seed;
   std::vector<LeafTruth> leaves;
 };
 

@@ -43,7 +43,7 @@ constexpr const char* kUsage =
     "  --calibration F   the calibration in force (phenoarm.calibration/1); default: the\n"
     "                    session's T_flange_dslr\n"
     "  --dslr sim        simulated camera showing the session's simulated plant (needs its\n"
-    "                    truth/truth.json; default)\n"
+    "                    truth/truth.json with its simulation seed; default)\n"
     "  --dslr replay     the images of --replay DIR, in name order\n"
     "  --dslr gphoto2    the Canon through libgphoto2\n"
     "  --seed S          appearance seed of the simulated leaves (default 1)\n"
@@ -152,12 +152,14 @@ int runImageLeavesCommand(int argc, char** argv) {
       return input_error(truth.error().message +
                          "; --dslr sim shows the simulated plant of a simulated session, use "
                          "--dslr replay or gphoto2 for others");
+    auto plant = devices::simulatedPlantOfSession(*truth, manifest->plant.id);
+    if (!plant) return input_error(plant.error().message);
     devices::SimPlantDslrOptions sim_options;
     // The simulated camera sits where the simulator mounted it, whatever the file says.
     sim_options.T_flange_dslr = core::thesisFlangeDslr();
     sim_options.seed = static_cast<std::uint64_t>(*seed);
     dslr = std::make_unique<devices::SimPlantDslr>(
-        *truth, [&arm] { return arm.readPose(); }, sim_options);
+        *plant, [&arm] { return arm.readPose(); }, sim_options);
   } else if (dslr_kind == "replay") {
     auto replay = devices::ReplayDslr::open(*args->value("replay"));
     if (!replay) return input_error(replay.error().message);

@@ -24,6 +24,14 @@ struct DslrSimTruth {
   double severity = 0;  ///< 0..1, share and strength of chlorotic streaks
   double extent = 0;    ///< 0..1, share of the visible leaf length, from the base, with symptoms
   std::optional<int> leaf_index;  ///< the simulated plant's leaf in view (SimPlantDslr), 1-based
+  /// SimPlantDslr, when the optical axis meets that leaf: lens to the surface along the axis,
+  /// metres (the focus distance), and where on the leaf, in its surface coordinates: arc
+  /// length along the midrib from the leaf centre (+ towards the tip) and signed arc distance
+  /// across the blade from the midrib, metres.
+  std::optional<double> axis_depth_m;
+  std::optional<double> axis_along_from_centre_m;
+  std::optional<double> axis_across_m;
+  double leaf_pixel_share = 0;  ///< SimPlantDslr: share of the image showing that leaf
 };
 
 /// What came with an image.

@@ -13,8 +13,11 @@ core::Result<DslrImage> SimDslr::capture() {
   out.metadata.camera = "sim";
   out.metadata.sequence = sequence_++;
   out.metadata.intrinsics = camera_.intrinsics();
-  out.metadata.truth = DslrSimTruth{leaf_.infected, leaf_.infected ? leaf_.severity : 0.0,
-                                    leaf_.infected ? leaf_.extent : 0.0, std::nullopt};
+  DslrSimTruth truth;
+  truth.infected = leaf_.infected;
+  truth.severity = leaf_.infected ? leaf_.severity : 0.0;
+  truth.extent = leaf_.infected ? leaf_.extent : 0.0;
+  out.metadata.truth = truth;
   return out;
 }
 

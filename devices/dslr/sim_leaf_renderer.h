@@ -18,6 +18,9 @@ struct SimDslrCamera {
   int full_height_px = 3648;
   double scale = 1.0 / 8.0;
   double stand_off_m = 0.200;  ///< lens to leaf along the optical axis (the thesis's 200 mm)
+  /// Aperture, for SimPlantDslr's thin-lens defocus (f/8 at 200 mm: about 1.7 px of blur
+  /// 40 mm off the plane of focus); renderSimLeaf blurs by SimLeafAppearance instead.
+  double f_number = 8.0;
 
   /// Intrinsics of the delivered image.
   DslrIntrinsics intrinsics() const;
@@ -50,7 +53,8 @@ struct SimLeafAppearance {
 /// apart, a pale midrib, smooth blotches of natural variation; infected leaves get mosaic
 /// streaks (elongated along the veins) of the given severity and extent. Then lighting,
 /// defocus blur, sensor noise and sRGB encoding. Background: a dark, slightly textured cloth.
-/// Not a 3D render of devices/sim's leaf meshes: curvature enters only through the blur.
+/// Not a 3D render of devices/sim's leaf meshes (SimPlantDslr is): curvature enters only
+/// through the blur. The leaf texture is sim_leaf_texture.h's, with u from the leaf centre.
 core::Image8 renderSimLeaf(const SimDslrCamera& camera, const SimLeafAppearance& leaf);
 
 }  // namespace phenoarm::devices

@@ -264,6 +264,7 @@ MaizePlant generateMaizePlant(const MaizePlantParams& params, std::uint64_t seed
                    [](const auto& a, const auto& b) { return a.base_base.z() < b.base_base.z(); });
 
   MaizePlant plant;
+  plant.truth.simulation_seed = seed;
   plant.mesh = buildStemTube(stem, core::kLabelStem);
   plant.truth.leaf_count = static_cast<int>(shapes.size());
   for (std::size_t i = 0; i < shapes.size(); ++i) {

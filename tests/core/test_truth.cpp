@@ -128,6 +128,20 @@ TEST(Truth, InfectionSeverityIsAnOptionalExtraKey) {
   EXPECT_FALSE(back->infection_severity.has_value());
 }
 
+TEST(Truth, SimulationSeedIsAnOptionalExtraKeyKeptExactly) {
+  PlantTruth t = makeTruth();
+  EXPECT_FALSE(json::parse(serializeTruth(t)).contains("simulation_seed"));
+  t.simulation_seed = (1ull << 62) + 3;  // beyond a double's 53 bits: must stay an integer
+  auto back = parseTruth(serializeTruth(t), "t");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->simulation_seed, t.simulation_seed);
+  json j = json::parse(serializeTruth(t));
+  j["simulation_seed"] = -1;
+  back = parseTruth(j.dump(), "t");
+  ASSERT_FALSE(back.ok());
+  EXPECT_NE(back.error().message.find("simulation_seed"), std::string::npos) << back.error().message;
+}
+
 TEST(Truth, ParsesTheSpecExample) {
   // The spec's example; it has no midrib_base, which is optional.
   auto t = parseTruth(R"({

@@ -13,7 +13,9 @@
 #include <iostream>
 
 #include "core/image_io.h"
+#include "core/leaf_image_segmentation.h"
 #include "core/pipeline.h"
+#include "core/texture_windows.h"
 #include "core/thesis_mountings.h"
 #include "core/traits_io.h"
 #include "core/truth.h"
@@ -74,8 +76,10 @@ struct Bench {
     EXPECT_TRUE(truth.ok());
     plant = *truth;
     safety = leafImagingSafety(station, traits->traits, core::thesisFlangeDslr(), options);
+    auto meshes = regenerateSimulatedPlant(plant, kSeed);  // the plant the session shows
+    EXPECT_TRUE(meshes.ok()) << meshes.error().message;
     dslr = std::make_unique<SimPlantDslr>(
-        plant, [this] { return core::Result<core::Pose>(server->pose()); });
+        *meshes, [this] { return core::Result<core::Pose>(server->pose()); });
   }
 
   LeafImagingResult run(core::Progress& progress) {
@@ -158,6 +162,12 @@ TEST(LeafImaging, TopLeavesImagedFacingTheirCentresAtTheStandOff) {
     auto img = core::readImage(session / rec.file);
     ASSERT_TRUE(img.ok()) << img.error().message;
     EXPECT_EQ(img->width, SimDslrCamera{}.intrinsics().width);
+    // What the diagnosis needs from the image of the leaf seen from this pose: the leaf
+    // segmented and texture windows on it.
+    auto seg = core::segmentLeafImage(*img);
+    ASSERT_TRUE(seg.ok()) << seg.error().message;
+    auto windows = core::extractTextureWindows(*img, *seg);
+    EXPECT_TRUE(windows.ok()) << windows.error().message;
 
     // The recorded (read back) flange pose puts the DSLR on the leaf normal (tilted by the
     // planned angle), looking at the centre from the planned stand-off. Bounds: the controller
