@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/leaf_centre_truth.h"
 #include "bench/simulated_plant.h"
 #include "core/pipeline.h"
 #include "core/trait_evaluation.h"
@@ -43,6 +44,9 @@ namespace {
 using namespace phenoarm;
 using namespace phenoarm::devices;
 namespace fs = std::filesystem;
+using bench::Components;
+using bench::printTable;
+using bench::quantile;
 
 struct Options {
   int plants = 24;
@@ -64,89 +68,6 @@ Options parseOptions(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--verbose")) o.verbose = std::atoi(argv[i + 1]) != 0;
   }
   return o;
-}
-
-/// The true leaf axes at its centre: midrib tangent, surface normal (upper side), across.
-struct TrueLeafAxes {
-  Eigen::Vector3d centre, along, normal, across;
-};
-
-/// The midrib tangent from the polyline segment holding the arc-length midpoint, the normal
-/// from the leaf's mesh triangles within 10 mm of the centre (area-weighted, each turned to
-/// agree with the nearest one, then upwards as leafTargetFrame turns the measured one).
-std::optional<TrueLeafAxes> trueAxes(const core::LeafTruth& leaf, const sim::Mesh& mesh) {
-  const auto& m = leaf.midrib_base;
-  if (m.size() < 2) return std::nullopt;
-  TrueLeafAxes a;
-  a.centre = polylineMidpoint(m);
-  double total = 0;
-  for (std::size_t i = 1; i < m.size(); ++i) total += (m[i] - m[i - 1]).norm();
-  double remaining = total / 2;
-  a.along = (m[1] - m[0]).normalized();
-  for (std::size_t i = 1; i < m.size(); ++i) {
-    const double seg = (m[i] - m[i - 1]).norm();
-    if (seg > 0 && remaining <= seg) {
-      a.along = (m[i] - m[i - 1]) / seg;
-      break;
-    }
-    remaining -= seg;
-  }
-  const std::uint32_t label = core::leafLabel(leaf.index);
-  Eigen::Vector3d ref = Eigen::Vector3d::Zero(), sum = Eigen::Vector3d::Zero();
-  double nearest = 1e9;
-  std::vector<Eigen::Vector3d> normals;  // area-weighted
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    if (mesh.labels[t] != label) continue;
-    const Eigen::Vector3d p0 = mesh.vertices[mesh.triangles[t][0]].cast<double>();
-    const Eigen::Vector3d p1 = mesh.vertices[mesh.triangles[t][1]].cast<double>();
-    const Eigen::Vector3d p2 = mesh.vertices[mesh.triangles[t][2]].cast<double>();
-    const double d = ((p0 + p1 + p2) / 3 - a.centre).norm();
-    if (d > 0.010) continue;
-    const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0) / 2;
-    normals.push_back(n);
-    if (d < nearest) nearest = d, ref = n;
-  }
-  for (const Eigen::Vector3d& n : normals) sum += n.dot(ref) >= 0 ? n : Eigen::Vector3d(-n);
-  if (sum.norm() < 1e-12) return std::nullopt;
-  a.normal = (sum - sum.dot(a.along) * a.along).normalized();
-  if (a.normal.z() < 0) a.normal = -a.normal;
-  a.across = a.normal.cross(a.along);
-  return a;
-}
-
-/// |error| components in the true leaf axes, mm.
-struct Components {
-  std::vector<double> across, along, normal, total;
-  void add(const Eigen::Vector3d& e, const TrueLeafAxes& a) {
-    across.push_back(std::fabs(e.dot(a.across)) * 1e3);
-    along.push_back(std::fabs(e.dot(a.along)) * 1e3);
-    normal.push_back(std::fabs(e.dot(a.normal)) * 1e3);
-    total.push_back(e.norm() * 1e3);
-  }
-};
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / static_cast<double>(v.size());
-}
-
-void printTable(const char* title, const Components& c) {
-  std::printf("%s (%zu leaves)\n", title, c.total.size());
-  std::printf("  %-22s %8s %8s %8s   thesis\n", "component", "median", "mean", "p90");
-  const auto row = [](const char* name, const std::vector<double>& v, const char* thesis) {
-    std::printf("  %-22s %8.2f %8.2f %8.2f   %s\n", name, quantile(v, 0.5), mean(v),
-                quantile(v, 0.9), thesis);
-  };
-  row("across the midrib, mm", c.across, "12 mm");
-  row("along the midrib, mm", c.along, "23 mm");
-  row("along the normal, mm", c.normal, "-");
-  row("3D distance, mm", c.total, "-");
 }
 
 }  // namespace
@@ -186,11 +107,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "simulation failed: %s\n", plant.error().message.c_str());
       return 1;
     }
-    // The same plant again, for its mesh (simulateSession generates it this way).
-    sim::MaizePlantParams pp = params.plant;
-    pp.stage = static_cast<sim::GrowthStage>(2 + seed % 4);
-    pp.stem_base_base = station.plant_base_base;
-    const sim::MaizePlant truth_plant = sim::generateMaizePlant(pp, seed);
+    const sim::MaizePlant truth_plant = bench::regeneratePlant(params, seed, station);
 
     auto out = core::runPipeline(plant->session, core::PipelineParams{}, quiet);
     if (!out) return 1;
@@ -218,7 +135,7 @@ int main(int argc, char** argv) {
       for (const auto& l : measured.leaves)
         if (l.index == m.measured_index) ml = &l;
       if (!ml || ml->whorl) continue;
-      const auto axes = trueAxes(tl, truth_plant.mesh);
+      const auto axes = bench::trueAxes(tl, truth_plant.mesh);
       if (!axes) continue;
       ++matched;
       auto frame = leafTargetFrame(*ml);

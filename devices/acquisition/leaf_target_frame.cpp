@@ -2,7 +2,10 @@
 #include "devices/acquisition/leaf_target_frame.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <string>
+
+#include "core/leaf_skeleton.h"
 
 namespace phenoarm::devices {
 
@@ -33,6 +36,13 @@ Eigen::Vector3d polylineMidpoint(const std::vector<Eigen::Vector3d>& p) {
   return p.back();
 }
 
+Eigen::Vector3d leafCentreOnSkeleton(const std::vector<Eigen::Vector3d>& skeleton,
+                                     double base_overshoot_m, double tip_shortfall_m) {
+  const double length = core::polylineLength(skeleton);
+  const double arc = std::clamp(0.5 * (length + base_overshoot_m + tip_shortfall_m), 0.0, length);
+  return core::pointAtArc(skeleton, arc);
+}
+
 core::Result<LeafTargetFrame> leafTargetFrame(const core::LeafTraits& leaf,
                                               const LeafFrameOptions& options) {
   const std::vector<Eigen::Vector3d>& s = leaf.skeleton_base;
@@ -51,10 +61,13 @@ core::Result<LeafTargetFrame> leafTargetFrame(const core::LeafTraits& leaf,
     return frameError(leaf, "the surface normal at the centre is zero or not finite.");
   n.normalize();
 
-  const Eigen::Vector3d mid = polylineMidpoint(s);
+  const Eigen::Vector3d mid =
+      leaf.whorl ? polylineMidpoint(s)
+                 : leafCentreOnSkeleton(s, options.base_overshoot_m, options.tip_shortfall_m);
   // Towards the cameras: the upper side, or the given viewpoint.
   const Eigen::Vector3d toward =
-      options.viewpoint_base ? Eigen::Vector3d(*options.viewpoint_base - mid) : Eigen::Vector3d::UnitZ();
+      options.viewpoint_base ? Eigen::Vector3d(*options.viewpoint_base - mid)
+                             : Eigen::Vector3d::UnitZ();
   if (n.dot(toward) < 0) n = -n;
 
   LeafTargetFrame f;

@@ -30,7 +30,10 @@ inline LeafTargetFrame levelLeaf(const Eigen::Vector3d& centre) {
     leaf.skeleton_base.push_back(centre + Eigen::Vector3d(s, 0, 0.02 * (1 - 100 * s * s)));
   }
   leaf.center_normal_base = Eigen::Vector3d::UnitZ();
-  auto f = leafTargetFrame(leaf);
+  LeafFrameOptions centred;  // the plain skeleton midpoint: no end-bias correction
+  centred.base_overshoot_m = 0;
+  centred.tip_shortfall_m = 0;
+  auto f = leafTargetFrame(leaf, centred);
   EXPECT_TRUE(f) << f.error().message;
   return *f;
 }

@@ -32,6 +32,14 @@ core::LeafTraits analyticLeaf(double arch, std::optional<Eigen::Vector3d> normal
   return leaf;
 }
 
+/// The thesis's frame: the centre at the plain skeleton midpoint (no end-bias correction).
+LeafFrameOptions thesisOptions() {
+  LeafFrameOptions o;
+  o.base_overshoot_m = 0;
+  o.tip_shortfall_m = 0;
+  return o;
+}
+
 void expectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol) {
   EXPECT_LT((a - b).norm(), tol) << "got " << a.transpose() << ", expected " << b.transpose();
 }
@@ -44,7 +52,7 @@ TEST(PolylineMidpoint, HalfTheArcLength) {
 
 TEST(LeafTargetFrame, ArchedTiltedLeafGivesTheAnalyticFrame) {
   // The normal is given flipped: the frame must turn it to the upper side (z > 0).
-  const auto f = leafTargetFrame(analyticLeaf(0.03, -kNormal));
+  const auto f = leafTargetFrame(analyticLeaf(0.03, -kNormal), thesisOptions());
   ASSERT_TRUE(f) << f.error().message;
   EXPECT_FALSE(f->triangle_degenerate);
   const Eigen::Matrix3d R = f->T_base_leaf.linear();
@@ -73,11 +81,50 @@ TEST(LeafTargetFrame, TiltedSurfaceNormalIsKeptAndTheTriangleNormalOrthogonalise
 }
 
 TEST(LeafTargetFrame, StraightSkeletonUsesNormalCrossChord) {
-  const auto f = leafTargetFrame(analyticLeaf(0.0, kNormal));
+  const auto f = leafTargetFrame(analyticLeaf(0.0, kNormal), thesisOptions());
   ASSERT_TRUE(f) << f.error().message;
   EXPECT_TRUE(f->triangle_degenerate);
   expectNear(f->T_base_leaf.linear().col(0), kNormal.cross(kChord), 1e-12);  // = +y
   expectNear(f->center(), kBase + kLength / 2 * kChord, 1e-12);
+}
+
+TEST(LeafCentreOnSkeleton, PointAtHalfTheLengthPlusHalfTheEndBiases) {
+  // Segments 0.1 and 0.3 m: (0.4 + 0.02 + 0.06) / 2 = 0.24 m lies 0.14 m into the second.
+  const std::vector<Eigen::Vector3d> p{{0, 0, 0}, {0.1, 0, 0}, {0.1, 0.3, 0}};
+  expectNear(leafCentreOnSkeleton(p, 0.02, 0.06), Eigen::Vector3d(0.1, 0.14, 0), 1e-12);
+  expectNear(leafCentreOnSkeleton(p, 0, 0), polylineMidpoint(p), 1e-12);
+  // Biases larger than the skeleton clamp the centre to its ends.
+  expectNear(leafCentreOnSkeleton(p, 0, 1.0), p.back(), 1e-12);
+  expectNear(leafCentreOnSkeleton(p, 0, -1.0), p.front(), 1e-12);
+}
+
+TEST(LeafTargetFrame, CentreIsTheTrueMidpointOfASkeletonWithTheDefaultEndBiases) {
+  // A straight ribbon leaf of true length 0.3 m along kChord from kBase. Its skeleton, as the
+  // pipeline measures one, starts base_overshoot before the true base (inside the stem) and
+  // stops tip_shortfall short of the true tip. The frame centre must be the TRUE midpoint,
+  // kBase + 0.15 m along the chord; the plain skeleton midpoint lies (overshoot + shortfall)
+  // / 2 = 4.5 mm (defaults) towards the base, which the thesis options reproduce.
+  const LeafFrameOptions o;
+  const double start = -o.base_overshoot_m, end = kLength - o.tip_shortfall_m;
+  core::LeafTraits leaf;
+  leaf.index = 2;
+  for (int i = 0; i <= 20; ++i)
+    leaf.skeleton_base.push_back(kBase + (start + (end - start) * i / 20) * kChord);
+  leaf.center_normal_base = kNormal;
+  const auto f = leafTargetFrame(leaf);
+  ASSERT_TRUE(f) << f.error().message;
+  const Eigen::Vector3d true_centre = kBase + kLength / 2 * kChord;
+  expectNear(f->center(), true_centre, 1e-12);
+  const auto thesis = leafTargetFrame(leaf, thesisOptions());
+  ASSERT_TRUE(thesis) << thesis.error().message;
+  EXPECT_NEAR((true_centre - thesis->center()).dot(kChord),
+              (o.base_overshoot_m + o.tip_shortfall_m) / 2, 1e-12);
+  EXPECT_GT(o.base_overshoot_m + o.tip_shortfall_m, 0.004);  // the defaults correct something
+  // The whorl leaf keeps the plain midpoint (its skeleton is anchored, its biases differ).
+  leaf.whorl = true;
+  const auto whorl = leafTargetFrame(leaf);
+  ASSERT_TRUE(whorl) << whorl.error().message;
+  expectNear(whorl->center(), thesis->center(), 1e-12);
 }
 
 TEST(LeafTargetFrame, NormalTurnsTowardsAGivenViewpoint) {
