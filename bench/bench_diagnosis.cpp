@@ -1,24 +1,33 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Leaf-diagnosis benchmark on simulated DSLR images: seeded healthy and infected plants
-// (severity from mild to strong, half of the infected with symptoms only near the leaf base),
-// each imaged on several leaves and days; trained on the even plants, tested on the odd ones.
-// Prints accuracy per leaf image and per plant for the thesis's single centre window and for
-// windows along the leaf, per severity, next to the thesis's 87.8 %, and the time of feature
-// extraction and of the GLCM on a 512 x 512 window (against scikit-image when installed).
+// (severity from mild to strong), each imaged on several leaves and days; trained on the even
+// plants, tested on the odd ones. Two renderings:
+// - flat: the fronto-parallel 2D leaf renderer (renderSimLeaf; half of the infected plants
+//   with symptoms only near the leaf base), the thesis's single centre window against windows
+//   along the leaf, one change at a time;
+// - 3d: simulated maize plants seen by the station's DSLR from 200 mm along the true normal
+//   at the centre of their top leaves (simulatePlantLeafShots, what simulate-leaves --render 3d
+//   writes), the texture window side swept, and the thesis's setting.
+// Prints accuracy per leaf image and per plant, per severity, next to the thesis's 87.8 %, how
+// many images had no usable window, and the time of feature extraction and of the GLCM on a
+// 512 x 512 window (against scikit-image when installed).
 //
 // usage: bench-diagnosis [plants_per_class=24] [leaves_per_plant=2] [days=3] [seed=1]
+//                        [renders=flat,3d]
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/diagnosis.h"
 #include "core/glcm.h"
 #include "core/haralick_features.h"
 #include "devices/dslr/sim_dslr.h"
+#include "devices/dslr/sim_leaf_centre_shots.h"
 #include "devices/sim/seeded_random.h"
 #include "tests/core/skimage_reference.h"
 #include "tests/support/temp_dir.h"
@@ -203,20 +212,11 @@ void benchGlcm() {
       (*ref)["skimage_version"].get<std::string>().c_str(), sk, sk / ours);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const int plants = argc > 1 ? std::atoi(argv[1]) : 24;
-  const int leaves = argc > 2 ? std::atoi(argv[2]) : 2;
-  const int days = argc > 3 ? std::atoi(argv[3]) : 3;
-  const std::uint64_t seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
-  if (plants < 2 || leaves < 1 || days < 1) {
-    std::fprintf(stderr,
-                 "usage: bench-diagnosis [plants_per_class>=2] [leaves>=1] [days>=1] [seed]\n");
-    return 2;
-  }
-  benchGlcm();
-
+void benchFlat(int plants, int leaves, int days, std::uint64_t seed) {
+  std::printf("\n######## flat 2D leaf renderer (renderSimLeaf) ########\n");
+  // The flat renderer's blades are 30-60 mm wide: the 96 px (20 mm) windows that were the
+  // default before the 3D renders fit them; kept here so these figures compare with earlier runs.
+  constexpr int kFlatWindowPx = 96;
   // Plants: even index trains, odd tests. Infected severities uniform in [0.05, 1]; half of
   // the infected plants show symptoms only on the base-side 25-60 % of the view.
   devices::sim::SeededRandom rng(seed);
@@ -256,6 +256,7 @@ int main(int argc, char** argv) {
 
   // The thesis's setting first, then one change at a time towards phenoarm's defaults.
   core::DiagnosisParams thesis;
+  thesis.windows.side_px = kFlatWindowPx;
   thesis.windows.layout = core::WindowLayout::Centre;
   thesis.normalise_brightness = false;
   thesis.per_angle_features = false;
@@ -275,6 +276,92 @@ int main(int argc, char** argv) {
   p.per_angle_features = true;
   evaluate("  + per-angle features", shots, p, plants);
   p.glcm.distances = {1, 3};
-  evaluate("  + distances 1 and 3 (= phenoarm's DiagnosisParams defaults)", shots, p, plants);
+  evaluate("  + distances 1 and 3 (= phenoarm's DiagnosisParams defaults but the window side)",
+           shots, p, plants);
+}
+
+int bench3d(int plants, int leaves, int days, std::uint64_t seed) {
+  std::printf("\n######## 3D: simulated plants seen by the station's DSLR ########\n");
+  if (leaves > devices::kFewestSimPlantLeaves) {
+    std::fprintf(stderr, "3d: at most %d leaves per plant\n", devices::kFewestSimPlantLeaves);
+    return 2;
+  }
+  // Plant i: simulated plant seed (seed + 1) * 100000 + 50000 + i (no overlap with
+  // simulate-leaves' (seed + 1) * 100000 + i for fewer than 50000 plants). The infected ones'
+  // severities are spread evenly over [0.05, 1] (simulate-leaves' default range; the
+  // station's plants have 0.3..1), so that training (even) and test (odd) plants both cover
+  // mild to strong whatever the count; each leaf x0.8..1.2; symptoms over the whole blade.
+  std::vector<Shot> shots;
+  int hidden = 0;  // shots whose optical axis meets another leaf than the aimed one
+  const auto t0 = Clock::now();
+  for (int i = 0; i < 2 * plants; ++i) {
+    const bool infected = i >= plants;
+    const double severity = infected ? 0.05 + 0.95 * (i - plants + 0.5) / plants : 0.0;
+    auto leaf_shots = devices::simulatePlantLeafShots(
+        (seed + 1) * 100000 + 50000 + static_cast<std::uint64_t>(i), infected, severity,
+        seed * 1000003 + static_cast<std::uint64_t>(i) * 101, leaves, days);
+    if (!leaf_shots) {
+      std::fprintf(stderr, "3d: plant %d: %s\n", i, leaf_shots.error().message.c_str());
+      return 1;
+    }
+    for (auto& ls : *leaf_shots) {
+      hidden += ls.leaf_in_view != ls.leaf_index;
+      shots.push_back({i, infected, severity, false, std::move(ls.rgb)});
+    }
+  }
+  std::printf(
+      "rendered %zu leaf images (%d plants x %d top leaves x %d days, %dx%d px) in %.1f s\n",
+      shots.size(), 2 * plants, leaves, days, shots.front().rgb.width, shots.front().rgb.height,
+      msSince(t0) / 1000);
+  std::printf("  %d of %zu shots show another leaf than the aimed one on the optical axis\n",
+              hidden, shots.size());
+  std::printf("thesis (single centre window, Gaussian naive Bayes, 3 days averaged): 87.8 %%\n");
+  const core::DiagnosisParams defaults;
+  // The window side (and, for the smaller ones, more windows along the leaf): the 3D leaves
+  // are 7-40 mm wide and look narrower where folded or seen obliquely.
+  const std::pair<int, int> choices[] = {{32, 5}, {48, 5}, {64, 5}, {96, 5}, {32, 9}, {48, 9}};
+  for (const auto& [side, count] : choices) {
+    core::DiagnosisParams p = defaults;
+    p.windows.side_px = side;
+    p.windows.count = count;
+    char label[160];
+    std::snprintf(label, sizeof label, "3d, %d px windows (%.1f mm), %d along the leaf%s", side,
+                  side * 0.21, count,
+                  side == defaults.windows.side_px && count == defaults.windows.count
+                      ? " (= the defaults)"
+                      : "");
+    evaluate(label, shots, p, plants);
+  }
+  core::DiagnosisParams thesis = defaults;
+  thesis.windows.layout = core::WindowLayout::Centre;
+  thesis.normalise_brightness = false;
+  thesis.per_angle_features = false;
+  thesis.glcm.distances = {1};
+  thesis.combine_windows = core::PosteriorCombination::MeanProbability;
+  evaluate(
+      "3d, single centre window of the default side, raw grey, angle-averaged, d = 1 "
+      "(thesis)",
+      shots, thesis, plants);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int plants = argc > 1 ? std::atoi(argv[1]) : 24;
+  const int leaves = argc > 2 ? std::atoi(argv[2]) : 2;
+  const int days = argc > 3 ? std::atoi(argv[3]) : 3;
+  const std::uint64_t seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
+  const std::string renders = argc > 5 ? argv[5] : "flat,3d";
+  if (plants < 2 || leaves < 1 || days < 1 ||
+      (renders.find("flat") == std::string::npos && renders.find("3d") == std::string::npos)) {
+    std::fprintf(stderr,
+                 "usage: bench-diagnosis [plants_per_class>=2] [leaves>=1] [days>=1] [seed] "
+                 "[renders: flat,3d]\n");
+    return 2;
+  }
+  benchGlcm();
+  if (renders.find("flat") != std::string::npos) benchFlat(plants, leaves, days, seed);
+  if (renders.find("3d") != std::string::npos) return bench3d(plants, leaves, days, seed);
   return 0;
 }

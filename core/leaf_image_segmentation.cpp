@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -40,6 +42,42 @@ void morph(cv::Mat& mask, int op, int size) {
   cv::morphologyEx(mask, mask, op, k);
 }
 
+int area(const cv::Mat& stats, int label) {
+  return stats.at<int>(label, cv::CC_STAT_AREA);
+}
+
+// The largest component of at least min_area pixels; 0 when there is none.
+int largestComponent(const cv::Mat& stats, int n, long min_area) {
+  int best = 0;
+  for (int i = 1; i < n; ++i)
+    if (area(stats, i) >= min_area && (best == 0 || area(stats, i) > area(stats, best))) best = i;
+  return best;
+}
+
+// The component of at least min_area pixels with the pixel nearest the image centre (0 for
+// one that contains it); ties go to the larger one. 0 when there is none.
+int componentNearestCentre(const cv::Mat& labels, const cv::Mat& stats, int n, long min_area) {
+  std::vector<double> d2(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  const double cx = (labels.cols - 1) / 2.0, cy = (labels.rows - 1) / 2.0;
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* row = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      const double d = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+      double& best = d2[static_cast<std::size_t>(row[x])];
+      if (d < best) best = d;
+    }
+  }
+  int best = 0;
+  for (int i = 1; i < n; ++i) {
+    if (area(stats, i) < min_area) continue;
+    const double di = d2[static_cast<std::size_t>(i)], db = d2[static_cast<std::size_t>(best)];
+    // Within a pixel counts as equally near: the centre pixel itself, or both touching it.
+    if (best == 0 || di < db - 1.0 || (di <= db + 1.0 && area(stats, i) > area(stats, best)))
+      best = i;
+  }
+  return best;
+}
+
 }  // namespace
 
 Result<LeafImageSegmentation> segmentLeafImage(const Image8& image,
@@ -69,13 +107,10 @@ Result<LeafImageSegmentation> segmentLeafImage(const Image8& image,
 
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  int best = 0;
-  for (int i = 1; i < n; ++i) {
-    if (best == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA))
-      best = i;
-  }
   const long min_area = static_cast<long>(params.min_area_fraction * image.width * image.height);
-  if (best == 0 || stats.at<int>(best, cv::CC_STAT_AREA) < min_area) {
+  const int best = params.prefer_centre ? componentNearestCentre(labels, stats, n, min_area)
+                                        : largestComponent(stats, n, min_area);
+  if (best == 0) {
     return makeError(ErrorCode::NotFound,
                      "No leaf in view (largest green region below " +
                          std::to_string(static_cast<int>(params.min_area_fraction * 100)) +

@@ -33,11 +33,16 @@ struct LeafSegmentationParams {
   int close_px = 7;                  ///< closing kernel (odd, 0 = none): bridges veins and streaks
   bool fill_holes = true;
   double min_area_fraction = 0.02;  ///< smaller leaves count as "no leaf in view"
+  /// Keep the leaf component that contains the image centre, or else lies nearest to it,
+  /// among those of at least min_area_fraction; false: the largest component. The camera is
+  /// aimed at the leaf centre along its normal, so the centre pixel shows the target leaf; the
+  /// largest green region is often an out-of-focus leaf nearer the lens or beside it.
+  bool prefer_centre = true;
 };
 
 /// The leaf in one colour image: its mask and principal axis.
 struct LeafImageSegmentation {
-  Image8 mask;           ///< 1 channel, 255 = leaf (largest component, holes filled)
+  Image8 mask;           ///< 1 channel, 255 = leaf (the chosen component, holes filled)
   double threshold = 0;  ///< ExG threshold used (ExcessGreenOtsu), else 0
   long area_px = 0;
   double centroid_x = 0, centroid_y = 0;  ///< pixels
@@ -48,8 +53,9 @@ struct LeafImageSegmentation {
 };
 
 /// Segments the leaf in an RGB image (3 channels). Fails with InvalidInput for a non-RGB
-/// image and NotFound when the largest leaf component is below min_area_fraction of the
-/// image ("no leaf in view: aim the camera at a leaf or check the lighting").
+/// image and NotFound when no leaf component reaches min_area_fraction of the image ("no leaf
+/// in view: aim the camera at a leaf or check the lighting"). Which component is kept:
+/// params.prefer_centre.
 Result<LeafImageSegmentation> segmentLeafImage(const Image8& rgb,
                                                const LeafSegmentationParams& params = {});
 

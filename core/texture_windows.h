@@ -23,8 +23,19 @@ enum class WindowLayout {
 /// Texture window settings; pixel sizes are of the image handed in.
 struct TextureWindowParams {
   WindowLayout layout = WindowLayout::AlongLeaf;
-  int side_px = 96;  ///< window side; about 20 mm on the leaf at the sim's default intrinsics
-  int count = 5;     ///< AlongLeaf: windows tried
+  /// Window side. 48 px = 10 mm at the sim's default intrinsics (1/8 of a Canon EOS 6D +
+  /// 50 mm at 200 mm, 0.21 mm/px), chosen on leaves rendered from simulated plants (bench-
+  /// diagnosis, 3d, 48 + 48 plants, 2 top leaves, 3 days; per leaf image on the odd plants,
+  /// images without a window that is 85 % leaf): 96 px, the former default fitted to the flat
+  /// renderer's 30-60 mm wide blades: 74.5 %, 126 of 576 undiagnosable (the plants' leaves are
+  /// 7-40 mm wide, and narrower where folded or seen obliquely); 64 px: 77.9 %, 43; 48 px:
+  /// 76.4 %, 9; 32 px: 71.2 %, 2 (too few pixel pairs per window). 48 px keeps nearly every
+  /// image at an accuracy within the spread of 64 px (with 24 + 24 plants 48 px led: 84.0 %
+  /// against 78.5 %, none undiagnosable); nine windows instead of five changed little.
+  /// A side from each leaf's measured width would change the texture's scale between leaves,
+  /// which one model would then have to absorb.
+  int side_px = 48;
+  int count = 5;  ///< AlongLeaf: windows tried
   /// A window is used only when at least this share of it is leaf; the GLCM then counts
   /// pairs inside the leaf mask only.
   double min_leaf_fraction = 0.85;

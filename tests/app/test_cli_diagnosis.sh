@@ -19,13 +19,26 @@ expect() {
   grep -q -- "$text" "$tmp/out.txt" "$tmp/err.txt" || fail "$* did not say '$text': $(cat "$tmp/err.txt")"
 }
 
-# Symptoms of severity 0.6 over the whole view: bench-diagnosis's strong-symptom case, where
-# its windows along the leaf are right on most leaves (its 87 % per leaf is over severities
-# 0.05..1, mild ones mostly missed, and half with symptoms only near the base).
+# Symptoms of severity 0.6 over the whole view of the flat renderer: bench-diagnosis's
+# strong-symptom case, where its windows along the leaf are right on most leaves (its 87 % per
+# leaf is over severities 0.05..1, mild ones mostly missed, and half with symptoms only near
+# the base). Flat, not the 3d default: this checks the command line's plumbing against those
+# figures; with one leaf per plant 3d would image only the rolled whorl leaf, where 6 + 6
+# plants are too few to train on. test_cli_leaf_imaging.sh trains on 3d renders.
 "$cli" simulate-leaves --out "$tmp/train" --count 6 --leaves 1 --days 3 --seed 11 --severity 0.6 \
-  > /dev/null || fail "simulate-leaves (training set) failed"
+  --render flat > /dev/null || fail "simulate-leaves (training set) failed"
 "$cli" simulate-leaves --out "$tmp/held" --count 4 --leaves 1 --days 2 --seed 12 --severity 0.6 \
-  > /dev/null || fail "simulate-leaves (held-out set) failed"
+  --render flat > /dev/null || fail "simulate-leaves (held-out set) failed"
+# The 3d renders: the same names and counts; bad --render values and 3d-only limits refused.
+"$cli" simulate-leaves --out "$tmp/three" --count 1 --leaves 2 --days 1 --seed 13 > "$tmp/three.txt" ||
+  fail "simulate-leaves --render 3d failed"
+grep -q "(3d," "$tmp/three.txt" || fail "3d is not the default render: $(cat "$tmp/three.txt")"
+[ -f "$tmp/three/healthy/S13P000_leaf2_day1.png" ] && [ -f "$tmp/three/infected/S13P001_leaf1_day1.png" ] ||
+  fail "3d renders not named PLANTID_leafL_dayD.png"
+[ "$(wc -l < "$tmp/three/leaves.csv")" -eq 5 ] || fail "leaves.csv should list 4 images"
+expect 2 "--render" "$cli" simulate-leaves --out "$tmp/bad" --render fancy
+expect 2 "--render flat" "$cli" simulate-leaves --out "$tmp/bad" --leaves 4
+expect 2 "--render flat" "$cli" simulate-leaves --out "$tmp/bad" --extent 0.5
 [ "$(ls "$tmp/train/healthy" | wc -l)" -eq 18 ] || fail "6 healthy plants x 1 leaf x 3 days should be 18 images"
 [ "$(ls "$tmp/held/infected" | wc -l)" -eq 8 ] || fail "4 infected plants x 1 leaf x 2 days should be 8 images"
 expect 2 "already holds leaf images" "$cli" simulate-leaves --out "$tmp/held" --count 1

@@ -2,6 +2,7 @@
 #include "core/leaf_image_segmentation.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -85,4 +86,66 @@ TEST(LeafImageSegmentation, NoLeafIsAClearError) {
   ASSERT_FALSE(seg.ok());
   EXPECT_NE(seg.error().message.find("No leaf in view"), std::string::npos);
   EXPECT_FALSE(segmentLeafImage(Image8::zeros(10, 10, 1)).ok());
+}
+
+namespace {
+
+// A dark 300 x 200 background with green axis-aligned rectangles [x0, x1) x [y0, y1).
+struct Box {
+  int x0, y0, x1, y1;
+  long area() const { return static_cast<long>(x1 - x0) * (y1 - y0); }
+};
+Image8 boxesImage(const std::vector<Box>& boxes) {
+  Image8 img = Image8::zeros(300, 200, 3);
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      std::uint8_t rgb[3] = {40, 38, 36};
+      for (const Box& b : boxes) {
+        if (x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1) {
+          rgb[0] = 70;
+          rgb[1] = 150;
+          rgb[2] = 40;
+        }
+      }
+      for (int k = 0; k < 3; ++k) img.at(x, y, k) = rgb[k];
+    }
+  }
+  return img;
+}
+
+}  // namespace
+
+// The camera is aimed at the target leaf's centre: a leaf over the image centre is kept even
+// when an (out-of-focus, nearer) leaf off-centre is bigger. The largest-component rule, which
+// prefer_centre = false keeps, takes the big one.
+TEST(LeafImageSegmentation, PrefersTheLeafOverTheImageCentre) {
+  const Box centre{110, 80, 190, 120};  // 80 x 40 = 3200 px, holds pixel (149.5, 99.5)
+  const Box big{0, 0, 100, 70};         // 7000 px, off-centre
+  const Image8 img = boxesImage({centre, big});
+  auto seg = segmentLeafImage(img);
+  ASSERT_TRUE(seg.ok()) << seg.error().message;
+  // Rectangles survive the opening and closing but for their corner pixels (the 3 px
+  // elliptical opening kernel is a cross): at most 4 px lost, far from the other box's area.
+  EXPECT_NEAR(static_cast<double>(seg->area_px), centre.area(), 4);
+  EXPECT_NEAR(seg->centroid_x, 149.5, 0.5);
+  EXPECT_NEAR(seg->centroid_y, 99.5, 0.5);
+  EXPECT_EQ(seg->mask.at(10, 10), 0);
+
+  phenoarm::core::LeafSegmentationParams largest;
+  largest.prefer_centre = false;
+  auto old = segmentLeafImage(img, largest);
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_NEAR(static_cast<double>(old->area_px), big.area(), 4);
+}
+
+// No leaf over the centre: the nearest big-enough one; one below min_area_fraction (2 % of
+// 60000 = 1200 px) does not count even at the centre.
+TEST(LeafImageSegmentation, TakesTheNearestBigEnoughLeafWhenNoneIsAtTheCentre) {
+  const Box speck{140, 90, 160, 110};  // 400 px over the centre: too small
+  const Box near{200, 60, 260, 140};   // 4800 px, 50 px right of the centre
+  const Box far{0, 0, 110, 60};        // 6600 px, farther (corner (110, 60) is 56 px off)
+  auto seg = segmentLeafImage(boxesImage({speck, near, far}));
+  ASSERT_TRUE(seg.ok()) << seg.error().message;
+  EXPECT_NEAR(static_cast<double>(seg->area_px), near.area(), 4);
+  EXPECT_NEAR(seg->centroid_x, 229.5, 0.5);
 }
