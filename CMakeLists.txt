@@ -31,7 +31,7 @@ if(PHENOARM_BUILD_GUI)
     InteractionStyle RenderingAnnotation RenderingFreeType FiltersSources FiltersCore)
   # Found here, not in ui/, so that Qt's targets are visible to every consumer of
   # phenoarm_ui (its resource object library refers to Qt6::Platform).
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts Test)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts Concurrent Test)
 endif()
 
 # PCLConfig asks for VTK with GUISupportQt, which breaks generation; PCL then

@@ -24,6 +24,7 @@
 #include <vtkRenderer.h>
 
 #include "core/session.h"
+#include "ui/leaf_panel.h"
 #include "ui/plant_queue_panel.h"
 #include "ui/results_scene.h"
 #include "ui/scan_workflow.h"
@@ -85,6 +86,7 @@ MainWindow::MainWindow(QWidget* parent)
   });
   buildTraitDock();
   buildStationDock();
+  buildLeafDock();
   buildLogDock();
 
   connect(processor_.get(), &SessionProcessor::succeeded, this,
@@ -268,12 +270,15 @@ QString MainWindow::loadResults() {
                   .arg(session_dir_, QString::fromStdString(results.error().message));
     segmented_note_ = problem;
     trait_panel_->showMessage(problem);
+    leaf_panel_->setSession(session_dir_, nullptr);
   } else if (!results->has_value()) {
     segmented_note_ = tr("Not processed yet: use Process 3D data.");
     trait_panel_->showMessage(segmented_note_);
+    leaf_panel_->setSession(session_dir_, nullptr);
   } else {
     const SessionResults& shown = **results;
     trait_panel_->setTraits(shown.traits);
+    leaf_panel_->setSession(session_dir_, &shown.traits);
     if (shown.hasSegmented()) {
       results_scene = std::make_unique<ResultsScene>(shown.segmented, shown.traits.traits);
       segmented_note_.clear();

@@ -7,6 +7,9 @@
 #include <QString>
 #include <QStringList>
 
+#include "core/diagnosis.h"
+#include "core/result.h"
+#include "ui/leaf_work.h"
 #include "ui/point_colours.h"
 #include "ui/station_settings.h"
 
@@ -24,6 +27,7 @@ class QToolButton;
 namespace phenoarm::ui {
 
 class ConnectionPanel;
+class LeafPanel;
 class PlantQueuePanel;
 class ScanWorkflow;
 class SessionProcessor;
@@ -102,6 +106,10 @@ class MainWindow : public QMainWindow {
   QAction* stopAction() const { return stop_action_; }
   QAction* cancelAction() const { return cancel_action_; }
   ConnectionPanel* connectionPanel() const { return connection_panel_; }
+  /// The Leaf dock: leaf selector, Acquire, Take color image, Diagnose, Gripping.
+  LeafPanel* leafPanel() const { return leaf_panel_; }
+  /// Whether a leaf action or a diagnosis runs.
+  bool leafBusy() const;
   PlantQueuePanel* queuePanel() const { return queue_panel_; }
   ScanWorkflow* workflow() const { return workflow_.get(); }
   /// The log panel's text.
@@ -151,6 +159,11 @@ class MainWindow : public QMainWindow {
   /// Opens the settings dialog; on OK saves (QSettings), applies and, when asked,
   /// reprocesses the session shown with the new pipeline parameters.
   void editSettings();
+  /// Runs a leaf action on the leaf chosen in the Leaf dock (on the station's thread).
+  void startLeafAction(phenoarm::ui::LeafAction action);
+  /// Diagnoses the shown session's leaf images in the background, writes the call to its
+  /// traits.json and shows it.
+  void diagnoseSession();
 
  protected:
   /// Fits the scene once the window has its size: a session opened before show() was fitted
@@ -159,6 +172,10 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildStationDock();
+  void buildLeafDock();
+  void onLeafWorkFinished(const LeafOutcome& outcome);
+  /// The model in force: Settings' file, else the built-in one.
+  core::Result<core::DiagnosisModel> diagnosisModel() const;
   void buildStationActions(QMenu* menu);
   void buildLogDock();
   void wireStation();
@@ -193,6 +210,9 @@ class MainWindow : public QMainWindow {
   QToolButton* cancel_button_ = nullptr;
   ConnectionPanel* connection_panel_ = nullptr;
   PlantQueuePanel* queue_panel_ = nullptr;
+  LeafPanel* leaf_panel_ = nullptr;
+  QDockWidget* leaf_dock_ = nullptr;
+  bool diagnosing_ = false;
   QDockWidget* station_dock_ = nullptr;
   QDockWidget* log_dock_ = nullptr;
   QPlainTextEdit* log_ = nullptr;

@@ -20,6 +20,7 @@
 #include "calibration/calibration_store.h"
 #include "core/trait_store.h"
 #include "ui/connection_panel.h"
+#include "ui/leaf_panel.h"
 #include "ui/main_window.h"
 #include "ui/plant_queue_model.h"
 #include "ui/plant_queue_panel.h"
@@ -130,9 +131,9 @@ void MainWindow::wireStation() {
                                       settings_.tof_backend == kBackendReplay
                                           ? tr("replay of %1").arg(settings_.tof_replay_session)
                                           : tr("simulated SR4000"));
-    // Leaf imaging is not part of Scan plant yet, so the DSLR is only named.
+    // The DSLR is opened for each leaf image (Leaf dock), so here it is only named.
     connection_panel_->setDeviceState(Device::Dslr, DeviceState::Ready,
-                                      tr("%1 (not used by Scan plant yet)").arg(settings_.dslr_backend));
+                                      tr("%1 (Leaf dock: Take color image)").arg(settings_.dslr_backend));
   });
   connect(worker, &StationWorker::armFailed, this, [this](const QString& message) {
     connection_panel_->setDeviceState(Device::Arm, DeviceState::Error, message);
@@ -257,6 +258,10 @@ void MainWindow::calibrateMounting() {
   appendLog(tr("Calibration %1 written and put in force").arg(*path));
 }
 
+bool MainWindow::leafBusy() const {
+  return station_->leafBusy() || diagnosing_;
+}
+
 void MainWindow::stopStation() {
   station_->stop();
   workflow_->cancel();
@@ -265,8 +270,9 @@ void MainWindow::stopStation() {
 
 void MainWindow::syncStationActions() {
   if (!workflow_) return;
-  const bool busy = workflow_->busy();
+  const bool busy = workflow_->busy() || leafBusy();
   const bool ready = connection_panel_->allReady() && queue_panel_->currentRow() >= 0;
+  leaf_panel_->setStationState(connection_panel_->allReady(), busy);
   scan_action_->setEnabled(!busy && ready);
   acquire_action_->setEnabled(!busy && ready);
   process_action_->setEnabled(!busy && !session_dir_.isEmpty());

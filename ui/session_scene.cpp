@@ -120,6 +120,8 @@ void SessionScene::addTo(vtkRenderer* renderer) {
   renderer->AddActor(points_actor_);
   renderer->AddActor(frusta_actor_);
   renderer->AddActor(flange_axes_actor_);
+  for (vtkActor* a : {target_actor_.Get(), tool_actor_.Get()})
+    if (a) renderer->AddActor(a);
   if (results_) results_->addTo(renderer);
   renderer_ = renderer;
 }
@@ -128,6 +130,8 @@ void SessionScene::removeFrom(vtkRenderer* renderer) {
   renderer->RemoveActor(points_actor_);
   renderer->RemoveActor(frusta_actor_);
   renderer->RemoveActor(flange_axes_actor_);
+  for (vtkActor* a : {target_actor_.Get(), tool_actor_.Get()})
+    if (a) renderer->RemoveActor(a);
   if (results_) results_->removeFrom(renderer);
   if (renderer == renderer_) renderer_ = nullptr;
 }
@@ -137,6 +141,30 @@ void SessionScene::setResults(std::unique_ptr<ResultsScene> results) {
   results_ = std::move(results);
   if (results_ && renderer_) results_->addTo(renderer_);
   setColourMode(mode_);
+}
+
+void SessionScene::setLeafTarget(const std::optional<core::Pose>& T_base_leaf,
+                                 const std::optional<core::Pose>& T_base_tool, bool tool_is_camera) {
+  for (vtkSmartPointer<vtkActor>* a : {&target_actor_, &tool_actor_}) {
+    if (*a && renderer_) renderer_->RemoveActor(*a);
+    *a = nullptr;
+  }
+  if (T_base_leaf) target_actor_ = makeActor(makeAxesPolyData({*T_base_leaf}, kLeafAxisLengthM));
+  if (T_base_tool && tool_is_camera) {
+    // The DSLR's field of view (36 x 24 mm sensor, 50 mm lens), reaching to the leaf centre.
+    FrustumParams dslr;
+    dslr.hfov_deg = 39.6;
+    dslr.vfov_deg = 27.0;
+    dslr.depth_m = T_base_leaf ? (T_base_leaf->translation() - T_base_tool->translation()).norm() : 0.2;
+    tool_actor_ = makeActor(makeFrustaPolyData({*T_base_tool}, dslr));
+  } else if (T_base_tool) {
+    tool_actor_ = makeActor(makeAxesPolyData({*T_base_tool}, kLeafAxisLengthM));
+  }
+  for (vtkActor* a : {target_actor_.Get(), tool_actor_.Get()}) {
+    if (!a) continue;
+    a->GetProperty()->SetLineWidth(kTargetLineWidthPx);
+    if (renderer_) renderer_->AddActor(a);
+  }
 }
 
 void SessionScene::setHighlightedLeaf(int leaf_index) {

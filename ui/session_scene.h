@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 
 #include <vtkSmartPointer.h>
 
@@ -45,6 +46,15 @@ class SessionScene {
   /// Highlights one leaf of the results (see ResultsScene::setHighlightedLeaf); 0 for none.
   void setHighlightedLeaf(int leaf_index);
 
+  /// The leaf target the last leaf action found: the leaf's centre frame as axes (40 mm) and
+  /// the tool there, the DSLR as a frustum reaching to the leaf centre or the gripper as axes;
+  /// unset parts are not drawn. clearLeafTarget() removes both.
+  void setLeafTarget(const std::optional<core::Pose>& T_base_leaf,
+                     const std::optional<core::Pose>& T_base_tool, bool tool_is_camera);
+  void clearLeafTarget() { setLeafTarget(std::nullopt, std::nullopt, false); }
+  /// Whether a leaf frame or tool pose is drawn.
+  bool hasLeafTarget() const { return target_actor_ != nullptr || tool_actor_ != nullptr; }
+
   /// Recolours the points; TruthLabel without truth labels colours everything grey.
   /// Segmented hides the raw points and shows the results (the raw points in grey when
   /// there are none).
@@ -84,6 +94,9 @@ class SessionScene {
   /// Width of the frustum and flange-axis lines, screen pixels: thin, so they do not hide
   /// the points.
   static constexpr float kMarkerLineWidthPx = 1.0f;
+  /// The leaf target stands out: thicker lines, 40 mm axes (a leaf is 30-100 mm wide).
+  static constexpr float kTargetLineWidthPx = 3.0f;
+  static constexpr double kLeafAxisLengthM = 0.04;
 
  private:
   SceneCloud cloud_;
@@ -93,6 +106,8 @@ class SessionScene {
   vtkSmartPointer<vtkActor> points_actor_;
   vtkSmartPointer<vtkActor> frusta_actor_;
   vtkSmartPointer<vtkActor> flange_axes_actor_;
+  vtkSmartPointer<vtkActor> target_actor_;  ///< the leaf frame's axes, or null
+  vtkSmartPointer<vtkActor> tool_actor_;    ///< the DSLR frustum or gripper axes, or null
   std::unique_ptr<ResultsScene> results_;
   vtkRenderer* renderer_ = nullptr;  ///< the renderer added to; not owned
 };

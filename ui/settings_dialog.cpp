@@ -203,6 +203,11 @@ QWidget* SettingsDialog::buildDevicesTab() {
   dslr_form->addRow(tr("gphoto2 model"), dslr_model_);
   dslr_form->addRow(tr("gphoto2 port"), dslr_port_);
   dslr_form->addRow(tr("Replay images"), dslr_replay_row_);
+  QWidget* model_row = pathRow(diagnosis_model_, [this](const QString& start) {
+    return QFileDialog::getOpenFileName(this, tr("Diagnosis model"), start, tr("Models (*.json)"));
+  });
+  diagnosis_model_->setPlaceholderText(tr("built-in: trained on simulated leaves"));
+  dslr_form->addRow(tr("Diagnosis model"), model_row);
 
   auto* storage = new QGroupBox(tr("Storage"), page);
   QWidget* sessions_row = pathRow(sessions_folder_, chooseFolder(tr("Sessions folder")));
@@ -370,6 +375,7 @@ void SettingsDialog::showSettings(const StationSettings& s) {
   dslr_model_->setText(s.dslr_gphoto2_model);
   dslr_port_->setText(s.dslr_gphoto2_port);
   dslr_replay_->setText(s.dslr_replay_folder);
+  diagnosis_model_->setText(s.diagnosis_model);
   sessions_folder_->setText(s.sessions_folder);
   trait_database_->setText(s.trait_database);
   calibration_file_->setText(s.calibration_file);
@@ -409,6 +415,7 @@ StationSettings SettingsDialog::settings() const {
   s.dslr_gphoto2_model = dslr_model_->text().trimmed();
   s.dslr_gphoto2_port = dslr_port_->text().trimmed();
   s.dslr_replay_folder = dslr_replay_->text().trimmed();
+  s.diagnosis_model = diagnosis_model_->text().trimmed();
   s.sessions_folder = sessions_folder_->text().trimmed();
   s.trait_database = trait_database_->text().trimmed();
   s.calibration_file = calibration_file_->text().trimmed();

@@ -61,6 +61,7 @@ class SettingsDialog : public QDialog {
   QLineEdit* dslrModelEdit() const { return dslr_model_; }
   QLineEdit* dslrPortEdit() const { return dslr_port_; }
   QLineEdit* dslrReplayEdit() const { return dslr_replay_; }
+  QLineEdit* diagnosisModelEdit() const { return diagnosis_model_; }
   QLineEdit* sessionsFolderEdit() const { return sessions_folder_; }
   QLineEdit* traitDatabaseEdit() const { return trait_database_; }
   QLineEdit* calibrationFileEdit() const { return calibration_file_; }
@@ -113,6 +114,7 @@ class SettingsDialog : public QDialog {
   QLineEdit* dslr_model_ = nullptr;
   QLineEdit* dslr_port_ = nullptr;
   QLineEdit* dslr_replay_ = nullptr;
+  QLineEdit* diagnosis_model_ = nullptr;
   QWidget* dslr_replay_row_ = nullptr;
   QLineEdit* sessions_folder_ = nullptr;
   QLineEdit* trait_database_ = nullptr;

@@ -11,6 +11,8 @@ StationController::StationController(QObject* parent)
   worker_->moveToThread(&thread_);
   // Connected first, so scanning() is false by the time other receivers see the signal.
   connect(worker_.get(), &StationWorker::scanFinished, this, [this] { scanning_plant_.clear(); });
+  qRegisterMetaType<LeafOutcome>();
+  connect(worker_.get(), &StationWorker::leafWorkFinished, this, [this] { leaf_busy_ = false; });
   thread_.start();
   runAtBackgroundPriority(worker_.get());
 }
@@ -48,9 +50,20 @@ bool StationController::scan(const ScanRequest& request) {
   return true;
 }
 
+bool StationController::leafWork(LeafAction action, const LeafRequest& request) {
+  if (scanning() || leaf_busy_ || request.session_dir.isEmpty() || request.leaf_index <= 0)
+    return false;
+  leaf_busy_ = true;
+  worker_->clearStop();
+  StationWorker* worker = worker_.get();
+  QMetaObject::invokeMethod(worker, [worker, action, request] { worker->leafWork(action, request); },
+                            Qt::QueuedConnection);
+  return true;
+}
+
 void StationController::stop() {
   worker_->requestStop();
-  if (scanning()) return;  // the scan stops the arm and ends cancelled
+  if (scanning() || leaf_busy_) return;  // the scan or leaf action stops the arm and ends cancelled
   StationWorker* worker = worker_.get();
   QMetaObject::invokeMethod(worker, [worker] { worker->stopArm(); }, Qt::QueuedConnection);
 }

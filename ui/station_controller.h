@@ -26,6 +26,11 @@ class StationController : public QObject {
   void disconnectArm();
   /// Queues the scan of `request`; returns false, starting nothing, while a scan runs.
   bool scan(const ScanRequest& request);
+  /// Queues a leaf action; returns false, starting nothing, while a scan or a leaf action runs
+  /// or without a session and leaf.
+  bool leafWork(LeafAction action, const LeafRequest& request);
+  /// Whether a leaf action is queued or running.
+  bool leafBusy() const { return leaf_busy_; }
   /// Stop: during a scan it stops the motion at once (servo off) and the scan ends
   /// cancelled; otherwise it stops the arm and turns the servo off.
   void stop();
@@ -38,6 +43,7 @@ class StationController : public QObject {
   QThread thread_;
   std::unique_ptr<StationWorker> worker_;
   QString scanning_plant_;
+  bool leaf_busy_ = false;
 };
 
 }  // namespace phenoarm::ui

@@ -9,6 +9,7 @@
 #include <QFileInfo>
 #include <QSettings>
 
+#include "core/diagnosis_model_json.h"
 #include "core/session.h"
 #include "core/trait_store.h"
 #include "devices/acquisition/view_planner.h"
@@ -30,6 +31,7 @@ const QString kDslrBackendKey = QStringLiteral("devices/dslr_backend");
 const QString kDslrModelKey = QStringLiteral("devices/dslr_gphoto2_model");
 const QString kDslrPortKey = QStringLiteral("devices/dslr_gphoto2_port");
 const QString kDslrReplayKey = QStringLiteral("devices/dslr_replay_folder");
+const QString kDiagnosisModelKey = QStringLiteral("diagnosis/model");
 const QString kSessionsKey = QStringLiteral("storage/sessions_folder");
 const QString kDatabaseKey = QStringLiteral("storage/trait_database");
 const QString kCalibrationKey = QStringLiteral("calibration/file");
@@ -262,6 +264,7 @@ StationSettings loadStationSettings(QSettings& store, QStringList* warnings) {
   s.dslr_gphoto2_model = readString(store, kDslrModelKey, d.dslr_gphoto2_model);
   s.dslr_gphoto2_port = readString(store, kDslrPortKey, d.dslr_gphoto2_port);
   s.dslr_replay_folder = readString(store, kDslrReplayKey, d.dslr_replay_folder);
+  s.diagnosis_model = readString(store, kDiagnosisModelKey, d.diagnosis_model);
   s.sessions_folder = readString(store, kSessionsKey, d.sessions_folder);
   s.trait_database = readString(store, kDatabaseKey, d.trait_database);
   s.calibration_file = readString(store, kCalibrationKey, d.calibration_file);
@@ -289,6 +292,7 @@ void saveStationSettings(QSettings& store, const StationSettings& s) {
   store.setValue(kDslrModelKey, s.dslr_gphoto2_model);
   store.setValue(kDslrPortKey, s.dslr_gphoto2_port);
   store.setValue(kDslrReplayKey, s.dslr_replay_folder);
+  store.setValue(kDiagnosisModelKey, s.diagnosis_model);
   store.setValue(kSessionsKey, s.sessions_folder);
   store.setValue(kDatabaseKey, s.trait_database);
   store.setValue(kCalibrationKey, s.calibration_file);
@@ -355,6 +359,14 @@ QStringList validate(const StationSettings& s) {
                       "DSLR replay folder: %1; choose a folder of PNG, JPEG or TIFF images.")
                       .arg(QString::fromStdString(replay.error().message));
     }
+  }
+
+  if (!s.diagnosis_model.trimmed().isEmpty()) {
+    if (auto model = core::loadDiagnosisModel(s.diagnosis_model.toStdString()); !model)
+      problems << QStringLiteral(
+                      "Diagnosis model: %1. Choose a model written by 'phenoarm-cli train', or "
+                      "clear the field for the built-in simulation model.")
+                      .arg(QString::fromStdString(model.error().message));
   }
 
   if (!s.sessions_folder.trimmed().isEmpty() && QFileInfo::exists(s.sessions_folder) &&

@@ -51,6 +51,9 @@ struct StationSettings {
   QString dslr_gphoto2_model;          ///< gphoto2: e.g. "Canon EOS 6D"; empty = autodetect
   QString dslr_gphoto2_port;           ///< gphoto2: e.g. "usb:001,005"; empty = autodetect
   QString dslr_replay_folder;          ///< replay: a folder of PNG/JPEG/TIFF images
+  /// The leaf diagnosis model (phenoarm-cli train's MODEL.json); empty = the built-in model,
+  /// trained on the simulated DSLR's leaves (right for the simulation, not for real plants).
+  QString diagnosis_model;
 
   // Storage; empty = the built-in defaults beside core::defaultTraitDatabasePath().
   QString sessions_folder;  ///< where scans are written (created when missing)

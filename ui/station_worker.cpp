@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ui/station_worker.h"
+#include "ui/station_progress.h"
 
 #include "devices/acquisition/acquisition_sequencer.h"
 #include "devices/acquisition/simulated_station.h"
@@ -13,24 +14,6 @@ namespace phenoarm::ui {
 namespace {
 
 namespace sim = devices::sim;
-
-/// The sequencer's progress as queued signals; cancelled by the worker's stop flag (read
-/// from the sequencer's helper thread too, hence atomic).
-class SignalProgress final : public core::Progress {
- public:
-  SignalProgress(StationWorker& worker, QString plant_id, const std::atomic<bool>& stop)
-      : worker_(worker), plant_id_(std::move(plant_id)), stop_(stop) {}
-  void report(double fraction, std::string_view stage) override {
-    emit worker_.progressed(plant_id_, fraction,
-                            QString::fromUtf8(stage.data(), static_cast<int>(stage.size())));
-  }
-  bool cancelled() const override { return stop_; }
-
- private:
-  StationWorker& worker_;
-  QString plant_id_;
-  const std::atomic<bool>& stop_;
-};
 
 QString text(const core::Error& e) {
   return QString::fromStdString(e.message);
@@ -101,17 +84,22 @@ void StationWorker::requestStop() {
   if (arm_) arm_->requestStop();
 }
 
+core::Status StationWorker::servoReady() {
+  // A Stop (or an alarm) left the servo off: bring it back before planning from the joints.
+  auto state = arm_->status();
+  if (!state) return state.error();
+  if (!state->servo_on || state->alarm_number != 0) {
+    emit logged(QStringLiteral("arm: servo off or alarm %1, resetting").arg(state->alarm_number));
+    if (auto s = arm_->resetAlarm(); !s) return s;
+  }
+  return core::Ok{};
+}
+
 void StationWorker::scan(const ScanRequest& r) {
   auto fail = [&](const QString& message) { emit scanFinished(r.plant_id, QString(), message); };
   if (!arm_) return fail(QStringLiteral("The arm is not connected: press Connect first."));
   if (stop_) return fail(QStringLiteral("Cancelled before the arm moved; nothing was recorded."));
-  // A Stop (or an alarm) left the servo off: bring it back before planning from the joints.
-  auto state = arm_->status();
-  if (!state) return fail(text(state.error()));
-  if (!state->servo_on || state->alarm_number != 0) {
-    emit logged(QStringLiteral("arm: servo off or alarm %1, resetting").arg(state->alarm_number));
-    if (auto s = arm_->resetAlarm(); !s) return fail(text(s.error()));
-  }
+  if (auto ready = servoReady(); !ready) return fail(text(ready.error()));
   auto joints = arm_->readJoints();
   if (!joints) return fail(text(joints.error()));
 
@@ -154,7 +142,7 @@ void StationWorker::scan(const ScanRequest& r) {
 
   devices::SequencerOptions options;
   options.settle = std::chrono::milliseconds(r.settle_ms);
-  SignalProgress progress(*this, r.plant_id, stop_);
+  StationProgress progress(*this, r.plant_id, stop_);
   emit logged(QStringLiteral("scan %1: %2 views").arg(r.plant_id).arg(request.plan.views.size()));
   const devices::AcquisitionResult result =
       devices::acquireSession(arm, *camera, request, r.out_root.toStdString(), options, progress);

@@ -13,6 +13,7 @@
 
 #include "core/session.h"
 #include "devices/sim/session_simulator.h"
+#include "ui/leaf_work.h"
 
 namespace phenoarm::devices {
 class MelfaClient;
@@ -62,6 +63,12 @@ class StationWorker : public QObject {
   /// requestStop()).
   void stopArm();
 
+  /// Runs a leaf action on a processed session and emits leafWorkFinished(). Locate only plans
+  /// (from the arm's joints, or melfa-sim's power-up joints when no arm is connected); Image
+  /// and Probe need the arm and put the action's safety volume in force on it for the action
+  /// (the station's afterwards). Stop cancels them as it cancels a scan.
+  void leafWork(LeafAction action, const LeafRequest& request);
+
   /// Any thread: makes a running scan stop the arm (servo off) and end Cancelled; a scan
   /// queued but not yet started ends Cancelled before moving.
   void requestStop();
@@ -83,8 +90,16 @@ class StationWorker : public QObject {
   /// The scan of `plant_id` ended: `session_dir` is the complete session, or empty when
   /// `error` says why not (and where the partial views were kept).
   void scanFinished(const QString& plant_id, const QString& session_dir, const QString& error);
+  /// A leaf action ended (see LeafOutcome::error).
+  void leafWorkFinished(const phenoarm::ui::LeafOutcome& outcome);
 
  private:
+  /// Servo on and no alarm (a Stop turns the servo off): resets the arm when needed.
+  core::Status servoReady();
+  void locateLeaf(const LeafRequest& request, LeafOutcome& out);
+  void imageLeaf(const LeafRequest& request, LeafOutcome& out);
+  void probeLeaf(const LeafRequest& request, LeafOutcome& out);
+
   std::mutex arm_mutex_;  ///< guards arm_ against requestStop() from the GUI thread
   std::unique_ptr<devices::MelfaClient> arm_;
   std::atomic<bool> stop_{false};

@@ -11,10 +11,9 @@
 #include "app/cli/commands.h"
 #include "app/cli/ctrl_c.h"
 #include "calibration/calibration_store.h"
-#include "core/session.h"
-#include "core/traits_io.h"
 #include "devices/acquisition/gripper_probe.h"
 #include "devices/acquisition/gripper_probe_execution.h"
+#include "devices/acquisition/leaf_probe_setup.h"
 #include "devices/arm/arm_address.h"
 #include "devices/arm/melfa_client.h"
 #include "devices/arm/melfa_controller_sim.h"
@@ -111,52 +110,31 @@ int runProbeCommand(int argc, char** argv) {
         pot_x ? nullptr : &pot_x.error(), pot_y ? nullptr : &pot_y.error()})
     if (e) return bad(e->message);
 
-  auto manifest = core::readSessionManifest(dir);
-  if (!manifest) return bad(manifest.error().message);
-  auto traits = core::readTraits(dir);
-  if (!traits) {
-    if (traits.error().code == core::ErrorCode::NotFound)
-      return bad(dir + " has no results/traits.json; run 'phenoarm-cli process " + dir +
-                 "' first.");
-    return bad(traits.error().message);
-  }
-  const core::LeafTraits* leaf = nullptr;
-  for (const core::LeafTraits& l : traits->traits.leaves)
-    if (l.index == *leaf_index) leaf = &l;
-  if (!leaf)
-    return bad("the session has no leaf " + std::to_string(*leaf_index) + " (it has " +
-               std::to_string(traits->traits.leaves.size()) + " leaves; see results/traits.json).");
-  if (leaf->whorl)
-    std::cerr << "phenoarm-cli probe: warning: leaf " << leaf->index
-              << " is the rolled whorl leaf; its surface normal is unreliable.\n";
-  auto frame = devices::leafTargetFrame(*leaf);
-  if (!frame) return bad(frame.error().message);
-
   devices::GripperProbeOptions options;
-  options.T_flange_gripper = manifest->calibration.T_flange_gripper;
-  if (auto file = args->value("calibration")) {
-    auto calibration = calib::readCalibrationFile(*file);
-    if (!calibration) return bad(calibration.error().message);
-    options.T_flange_gripper = calibration->gripper.T_flange_sensor;
-  }
-  if (options.T_flange_gripper.isApprox(core::Pose::Identity(), 1e-12))
-    return bad(
-        "the gripper mounting T_flange_gripper is identity, i.e. not calibrated (the thesis "
-        "gives no drawing value); measure the TCP offset and set \"gripper\" in a calibration "
-        "file, then pass it with --calibration FILE.");
   options.approach_m = *approach * 1e-3;
   options.retreat_m = *retreat * 1e-3;
   options.max_tilt_deg = *max_tilt;
-
+  std::optional<core::Pose> gripper_mounting;
+  if (auto file = args->value("calibration")) {
+    auto calibration = calib::readCalibrationFile(*file);
+    if (!calibration) return bad(calibration.error().message);
+    gripper_mounting = calibration->gripper.T_flange_sensor;
+  }
   devices::StationConfig station = sim_station;
   station.plant_base_base.x() = *pot_x;
   station.plant_base_base.y() = *pot_y;
   station.safety.plant.centre_xy_m = Eigen::Vector2d(*pot_x, *pot_y);
-  options.keep_out = devices::probeKeepOut(station, traits->traits);
+  auto setup = devices::setUpLeafProbe(dir, static_cast<int>(*leaf_index), station, options,
+                                       gripper_mounting);
+  if (!setup) return bad(setup.error().message);
+  for (const auto& w : setup->warnings) std::cerr << "phenoarm-cli probe: warning: " << w << "\n";
+  options = setup->options;
+  const devices::LeafTargetFrame* frame = &setup->frame;
+  const int leaf = setup->leaf_index;
 
   if (plan_only && !args->has("arm")) {
     const devices::GripperProbePlan plan = devices::planGripperProbe(
-        station, *frame, leaf->index, devices::MelfaSimOptions{}.start_joints, options);
+        station, *frame, leaf, devices::MelfaSimOptions{}.start_joints, options);
     printPlan(plan, options);
     return plan.reachable() ? 0 : 2;
   }
@@ -179,7 +157,7 @@ int runProbeCommand(int argc, char** argv) {
     return 1;
   }
   const devices::GripperProbePlan plan =
-      devices::planGripperProbe(station, *frame, leaf->index, *joints, options);
+      devices::planGripperProbe(station, *frame, leaf, *joints, options);
   printPlan(plan, options);
   if (plan_only || !plan.reachable()) {
     arm.shutdown();
@@ -212,7 +190,7 @@ int runProbeCommand(int argc, char** argv) {
   }
   const Eigen::Vector3d reached = run->T_base_gripper_reached.translation();
   const Eigen::Vector3d target = plan.T_base_gripper.translation();
-  std::printf("leaf %d probed: TCP reached %s, target %s, %.3f mm apart\n", leaf->index,
+  std::printf("leaf %d probed: TCP reached %s, target %s, %.3f mm apart\n", leaf,
               mm(reached).c_str(), mm(target).c_str(), (reached - target).norm() * 1e3);
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <functional>
 
 #include "core/file_io.h"
 #include "core/image_io.h"
@@ -108,6 +109,20 @@ SafetyConfig leafImagingSafety(const StationConfig& station, const core::PlantTr
   return s;
 }
 
+LeafImagingPlanner leafImagingPlanner(const StationConfig& station, const core::PlantTraits& traits,
+                                      const core::Pose& T_flange_dslr,
+                                      const LeafImagingOptions& options) {
+  LeafImagingPlanner p;
+  p.safety = leafImagingSafety(station, traits, T_flange_dslr, options);
+  p.station = station;
+  p.station.safety = p.safety;
+  p.pose = options.pose;
+  p.pose.T_flange_dslr = T_flange_dslr;
+  p.pose.keep_out = p.safety.plant;
+  p.pose.tilt_towards_base = options.viewpoint_base;
+  return p;
+}
+
 core::Result<core::Pose> leafImagingMounting(const core::SessionManifest& manifest,
                                              const LeafImagingOptions& options) {
   if (options.T_flange_dslr) return *options.T_flange_dslr;
@@ -120,28 +135,38 @@ core::Result<core::Pose> leafImagingMounting(const core::SessionManifest& manife
 
 std::vector<LeafChoice> chooseLeavesToImage(const core::PlantTraits& traits, int count,
                                             const Eigen::Vector3d& viewpoint_base) {
-  std::vector<const core::LeafTraits*> leaves;
-  for (const core::LeafTraits& l : traits.leaves) leaves.push_back(&l);
-  std::stable_sort(leaves.begin(), leaves.end(),
-                   [](const auto* a, const auto* b) { return a->index > b->index; });
-  LeafFrameOptions frame_options;
-  frame_options.viewpoint_base = viewpoint_base;
+  std::vector<int> indices;
+  for (const core::LeafTraits& l : traits.leaves) indices.push_back(l.index);
+  std::stable_sort(indices.begin(), indices.end(), std::greater<int>());
   std::vector<LeafChoice> out;
   int chosen = 0;
-  for (const core::LeafTraits* l : leaves) {
+  for (const int index : indices) {
     if (chosen >= count) break;
-    LeafChoice c;
-    c.leaf_index = l->index;
-    auto frame = leafTargetFrame(*l, frame_options);
-    if (frame) {
-      c.frame = *frame;
-      ++chosen;
-    } else {
-      c.reason = "Leaf " + std::to_string(l->index) + " passed over: " + frame.error().message;
-    }
+    LeafChoice c = *chooseLeaf(traits, index, viewpoint_base);  // the index is the traits'
+    if (c.frame) ++chosen;
     out.push_back(std::move(c));
   }
   return out;
+}
+
+core::Result<LeafChoice> chooseLeaf(const core::PlantTraits& traits, int leaf_index,
+                                    const Eigen::Vector3d& viewpoint_base) {
+  const auto leaf = std::find_if(traits.leaves.begin(), traits.leaves.end(),
+                                 [&](const core::LeafTraits& l) { return l.index == leaf_index; });
+  if (leaf == traits.leaves.end())
+    return makeError(ErrorCode::InvalidInput,
+                     "The session has no leaf " + std::to_string(leaf_index) + " (it has " +
+                         std::to_string(traits.leaves.size()) + "); choose one of its leaves.");
+  LeafFrameOptions frame_options;
+  frame_options.viewpoint_base = viewpoint_base;
+  LeafChoice c;
+  c.leaf_index = leaf_index;
+  auto frame = leafTargetFrame(*leaf, frame_options);
+  if (frame)
+    c.frame = *frame;
+  else
+    c.reason = "Leaf " + std::to_string(leaf_index) + " passed over: " + frame.error().message;
+  return c;
 }
 
 LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station,
@@ -168,21 +193,23 @@ LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station
   }
   auto mounting = leafImagingMounting(*manifest, options);
   if (!mounting) return fail(mounting.error());
-  const SafetyConfig safety = leafImagingSafety(station, traits->traits, *mounting, options);
-  StationConfig plan_station = station;
-  plan_station.safety = safety;
-  DslrPoseOptions pose_options = options.pose;
-  pose_options.T_flange_dslr = *mounting;
-  pose_options.keep_out = safety.plant;
-  pose_options.tilt_towards_base = options.viewpoint_base;
+  const LeafImagingPlanner planner = leafImagingPlanner(station, traits->traits, *mounting, options);
+  const SafetyConfig& safety = planner.safety;
   if (!options.dslr_info.empty())
     for (const auto& [key, value] : options.dslr_info) manifest->devices["dslr"][key] = value;
 
-  const int wanted = options.leaves;
-  const std::vector<LeafChoice> choices = chooseLeavesToImage(
-      traits->traits,
-      options.next_lower_when_skipped ? static_cast<int>(traits->traits.leaves.size()) : wanted,
-      options.viewpoint_base);
+  const int wanted = options.only_leaf ? 1 : options.leaves;
+  std::vector<LeafChoice> choices;
+  if (options.only_leaf) {
+    auto one = chooseLeaf(traits->traits, *options.only_leaf, options.viewpoint_base);
+    if (!one) return fail(one.error());
+    choices.push_back(std::move(*one));
+  } else {
+    choices = chooseLeavesToImage(
+        traits->traits,
+        options.next_lower_when_skipped ? static_cast<int>(traits->traits.leaves.size()) : wanted,
+        options.viewpoint_base);
+  }
   const auto start_pose = arm.readPose();
   const auto start_joints = arm.readJoints();
   if (!start_pose || !start_joints) {
@@ -226,7 +253,7 @@ LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station
         manifest->images.begin(), manifest->images.end(), [&](const core::ImageRecord& r) {
           return r.purpose == kPurpose && r.leaf_index == choice.leaf_index;
         });
-    if (earlier != manifest->images.end()) {
+    if (earlier != manifest->images.end() && !options.retake) {
       o.state = LeafImageState::AlreadyImaged;
       o.file = earlier->file;
       o.T_base_flange = earlier->T_base_flange;
@@ -246,7 +273,7 @@ LeafImagingResult imageLeaves(Arm& arm, Dslr& dslr, const StationConfig& station
     if (!joints)
       return stopWith(makeError(joints.error().code, label + ": reading the arm's joints failed: " +
                                                          joints.error().message));
-    const DslrLeafPose plan = planDslrLeafPose(plan_station, *choice.frame, *joints, pose_options);
+    const DslrLeafPose plan = planner.plan(*choice.frame, *joints);
     if (!plan.reachable()) {
       skip(plan.reason);
       continue;

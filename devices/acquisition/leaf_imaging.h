@@ -30,6 +30,12 @@ struct LeafImagingOptions {
   /// pot stands at the edge of the arm's reach, and a lower leaf is a better diagnosis input
   /// than none. false: only the top `leaves` leaves with a frame are tried.
   bool next_lower_when_skipped = true;
+  /// Set: image this leaf alone (the GUI's Take color image); `leaves` and
+  /// next_lower_when_skipped are then ignored.
+  std::optional<int> only_leaf;
+  /// Image a leaf again although the manifest holds an image of it: the new image gets a
+  /// file name of its own and the earlier one stays (nothing recorded is overwritten).
+  bool retake = false;
   /// The DSLR mounting in force; unset: the session's calibration.T_flange_dslr (refused when
   /// that is the identity, which is what a session without a DSLR calibration holds).
   std::optional<core::Pose> T_flange_dslr;
@@ -81,6 +87,21 @@ inline constexpr double kDefaultStemRadiusM = 0.02;
 SafetyConfig leafImagingSafety(const StationConfig& station, const core::PlantTraits& traits,
                                const core::Pose& T_flange_dslr, const LeafImagingOptions& options);
 
+/// What the DSLR pose of a leaf is planned with: the station with leafImagingSafety as its
+/// safety config (which the arm driver must be given too) and options.pose with the mounting,
+/// that config's stem keep-out and viewpoint_base as the side to tilt towards.
+struct LeafImagingPlanner {
+  SafetyConfig safety;
+  StationConfig station;
+  DslrPoseOptions pose;
+  DslrLeafPose plan(const LeafTargetFrame& leaf, const JointVector& start_joints) const {
+    return planDslrLeafPose(station, leaf, start_joints, pose);
+  }
+};
+LeafImagingPlanner leafImagingPlanner(const StationConfig& station, const core::PlantTraits& traits,
+                                      const core::Pose& T_flange_dslr,
+                                      const LeafImagingOptions& options);
+
 /// The DSLR mounting imaging uses: options.T_flange_dslr, else the manifest's; InvalidInput
 /// when neither is set (the manifest's is the identity), saying to give a calibration.
 core::Result<core::Pose> leafImagingMounting(const core::SessionManifest& manifest,
@@ -98,6 +119,11 @@ struct LeafChoice {
 /// one chosen that have no frame are listed too, with the reason (no normal, short skeleton).
 std::vector<LeafChoice> chooseLeavesToImage(const core::PlantTraits& traits, int count,
                                             const Eigen::Vector3d& viewpoint_base);
+
+/// Leaf `leaf_index` with its centre frame (as chooseLeavesToImage), or passed over with the
+/// reason; InvalidInput when the traits have no such leaf.
+core::Result<LeafChoice> chooseLeaf(const core::PlantTraits& traits, int leaf_index,
+                                    const Eigen::Vector3d& viewpoint_base);
 
 /// What happened to one leaf.
 enum class LeafImageState {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "devices/arm/arm.h"
 #include "devices/arm/melfa_codec.h"
@@ -62,6 +63,12 @@ class MelfaClient final : public Arm {
   void requestStop() override { stop_requested_ = true; }
   void clearStop() override { stop_requested_ = false; }
   core::Status shutdown() override;
+
+  /// Replaces the safety volume every later target is checked against (e.g. leaf imaging's,
+  /// which lets the DSLR into the plant's box). Call from the arm's thread, between moves.
+  void setSafety(SafetyConfig safety) { opt_.safety = std::move(safety); }
+  /// The safety volume in force.
+  const SafetyConfig& safety() const { return opt_.safety; }
 
   /// How many times a TCP connection was set up (1 after connect(); more after reconnects).
   int connectionCount() const { return connections_; }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QImage>
+#include <QFile>
 #include <QSettings>
 
 #include "calibration/calibration_store.h"
@@ -44,6 +45,7 @@ StationSettings everyFieldChanged() {
   s.dslr_gphoto2_model = QStringLiteral("Canon EOS 6D");
   s.dslr_gphoto2_port = QStringLiteral("usb:001,005");
   s.dslr_replay_folder = QStringLiteral("/data/images, with a comma");
+  s.diagnosis_model = QStringLiteral("/data/models/lab 2026.json");
   s.sessions_folder = QStringLiteral("/data/sessions");
   s.trait_database = QStringLiteral("/data/traits.sqlite");
   s.calibration_file = QStringLiteral("/data/calibration.json");
@@ -76,6 +78,7 @@ void expectSame(const StationSettings& a, const StationSettings& b) {
   EXPECT_EQ(a.dslr_gphoto2_model, b.dslr_gphoto2_model);
   EXPECT_EQ(a.dslr_gphoto2_port, b.dslr_gphoto2_port);
   EXPECT_EQ(a.dslr_replay_folder, b.dslr_replay_folder);
+  EXPECT_EQ(a.diagnosis_model, b.diagnosis_model);
   EXPECT_EQ(a.sessions_folder, b.sessions_folder);
   EXPECT_EQ(a.trait_database, b.trait_database);
   EXPECT_EQ(a.calibration_file, b.calibration_file);
@@ -125,6 +128,7 @@ TEST(StationSettings, EmptyFileGivesTheDocumentedDefaults) {
   EXPECT_EQ(s.dslr_backend, QStringLiteral("sim"));
   EXPECT_TRUE(s.tof_replay_session.isEmpty());
   EXPECT_TRUE(s.dslr_replay_folder.isEmpty());
+  EXPECT_TRUE(s.diagnosis_model.isEmpty()) << "the built-in model";
   EXPECT_TRUE(s.sessions_folder.isEmpty());
   EXPECT_TRUE(s.trait_database.isEmpty());
   EXPECT_TRUE(s.calibration_file.isEmpty());
@@ -385,6 +389,24 @@ TEST(StationSettings, ValidateChecksTheDslrBackend) {
     ASSERT_EQ(problems.size(), 1);
     EXPECT_TRUE(problems[0].contains("libgphoto2-dev")) << problems[0].toStdString();
   }
+}
+
+TEST(StationSettings, ValidateChecksTheDiagnosisModel) {
+  TempDir dir{"settings_model"};
+  StationSettings s;
+  s.diagnosis_model = qpath(dir.path() / "missing.json");
+  QStringList problems = validate(s);
+  ASSERT_EQ(problems.size(), 1);
+  EXPECT_TRUE(problems[0].startsWith("Diagnosis model")) << problems[0].toStdString();
+  EXPECT_TRUE(problems[0].contains("phenoarm-cli train")) << problems[0].toStdString();
+  // The built-in model, written out, is a model file like any other.
+  const QString copy = qpath(dir.path() / "builtin.json");
+  ASSERT_TRUE(QFile::copy(QStringLiteral(":/phenoarm/diagnosis/sim_leaf_model.json"), copy));
+  s.diagnosis_model = copy;
+  EXPECT_TRUE(validate(s).isEmpty()) << validate(s).join('\n').toStdString();
+  QFile::setPermissions(copy, QFileDevice::ReadOwner | QFileDevice::WriteOwner);  // qrc copies are read-only
+  ASSERT_TRUE(QFile(copy).resize(100));  // a truncated file
+  EXPECT_EQ(validate(s).size(), 1);
 }
 
 TEST(StationSettings, ValidateReportsEveryBadFieldOnce) {
