@@ -63,6 +63,10 @@ Result<Glcm> computeGlcm(const Image8& img, const GlcmParams& params, const Imag
   g.pairs.assign(g.distances.size() * g.angles_rad.size(), 0);
 
   // Integer counts first: exact, and the same numbers scikit-image's uint32 loop produces.
+  // Four tables, one per pixel column mod 4, summed after the loop: neighbouring pixels of a
+  // smooth image hit the same bin, and one table would make each increment wait for the last.
+  constexpr std::size_t kTables = 4;
+  std::vector<std::uint32_t> tables(kTables * L * L);
   std::vector<std::uint32_t> counts(L * L);
   const int rows = img.height, cols = img.width;
   for (std::size_t di = 0; di < g.distances.size(); ++di) {
@@ -71,7 +75,7 @@ Result<Glcm> computeGlcm(const Image8& img, const GlcmParams& params, const Imag
       const int d = g.distances[di];
       const int dr = roundLikeScikitImage(std::sin(a) * d);
       const int dc = roundLikeScikitImage(std::cos(a) * d);
-      std::fill(counts.begin(), counts.end(), 0u);
+      std::fill(tables.begin(), tables.end(), 0u);
       std::size_t pairs = 0;
       const int r0 = std::max(0, -dr), r1 = std::min(rows, rows - dr);
       const int c0 = std::max(0, -dc), c1 = std::min(cols, cols - dc);
@@ -82,12 +86,27 @@ Result<Glcm> computeGlcm(const Image8& img, const GlcmParams& params, const Imag
             mask ? &mask->pixels[static_cast<std::size_t>(r) * cols] : nullptr;
         const std::uint8_t* nmrow =
             mask ? &mask->pixels[static_cast<std::size_t>(r + dr) * cols] : nullptr;
+        const std::uint8_t* nrow_c = nrow + dc;
+        if (!mask) {
+          int c = c0;
+          for (; c + 3 < c1; c += 4) {
+            ++tables[0 * L * L + static_cast<std::size_t>(row[c]) * L + nrow_c[c]];
+            ++tables[1 * L * L + static_cast<std::size_t>(row[c + 1]) * L + nrow_c[c + 1]];
+            ++tables[2 * L * L + static_cast<std::size_t>(row[c + 2]) * L + nrow_c[c + 2]];
+            ++tables[3 * L * L + static_cast<std::size_t>(row[c + 3]) * L + nrow_c[c + 3]];
+          }
+          for (; c < c1; ++c) ++tables[static_cast<std::size_t>(row[c]) * L + nrow_c[c]];
+          pairs += static_cast<std::size_t>(std::max(0, c1 - c0));
+          continue;
+        }
         for (int c = c0; c < c1; ++c) {
-          if (mask && (mrow[c] == 0 || nmrow[c + dc] == 0)) continue;
-          ++counts[static_cast<std::size_t>(row[c]) * L + nrow[c + dc]];
+          if (mrow[c] == 0 || nmrow[c + dc] == 0) continue;
+          ++tables[static_cast<std::size_t>(row[c]) * L + nrow_c[c]];
           ++pairs;
         }
       }
+      for (std::size_t k = 0; k < L * L; ++k)
+        counts[k] = tables[k] + tables[L * L + k] + tables[2 * L * L + k] + tables[3 * L * L + k];
       g.pairs[di * g.angles_rad.size() + ai] = pairs;
       double* P = &g.p[g.offset(di, ai)];
       for (std::size_t i = 0; i < L; ++i) {
