@@ -8,6 +8,8 @@
 // - 3d: simulated maize plants seen by the station's DSLR from 200 mm along the true normal
 //   at the centre of their top leaves (simulatePlantLeafShots, what simulate-leaves --render 3d
 //   writes), the texture window side swept, and the thesis's setting.
+// Both compare grey-only features with grey + each colour channel (DiagnosisParams::
+// colour_channel), with and without the channel's mean/std, in a table at the end.
 // Prints accuracy per leaf image and per plant, per severity, next to the thesis's 87.8 %, how
 // many images had no usable window, and the time of feature extraction and of the GLCM on a
 // 512 x 512 window (against scikit-image when installed).
@@ -62,8 +64,15 @@ struct Counts {
   double pct() const { return total ? 100.0 * right / total : 0.0; }
 };
 
-void evaluate(const char* label, const std::vector<Shot>& shots,
-              const core::DiagnosisParams& params, int plants) {
+/// What a comparison table needs of one evaluate() run.
+struct Summary {
+  Counts leaf, plant_log;
+  std::map<std::string, Counts> leaf_sev, plant_sev_log;
+  Counts healthy_leaf, healthy_plant_log;
+};
+
+Summary evaluate(const char* label, const std::vector<Shot>& shots,
+                 const core::DiagnosisParams& params, int plants) {
   // Features once; train on even plants' windows.
   core::TrainingSet train;
   train.classes = {"healthy", "infected"};
@@ -95,7 +104,7 @@ void evaluate(const char* label, const std::vector<Shot>& shots,
   auto model = core::trainDiagnosis(train, params);
   if (!model) {
     std::printf("%s: training failed: %s\n", label, model.error().message.c_str());
-    return;
+    return {};
   }
   Counts leaf_all, healthy_leaf;
   std::map<std::string, Counts> leaf_sev, plant_sev_p, plant_sev_l;
@@ -165,6 +174,50 @@ void evaluate(const char* label, const std::vector<Shot>& shots,
       plant_l.pct(), plant_l.total, healthy_l.pct());
   for (const auto& [bin, c] : plant_sev_l)
     std::printf("      infected %-15s %5.1f %% (n=%d)\n", bin.c_str(), c.pct(), c.total);
+  return {leaf_all, plant_l, leaf_sev, plant_sev_l, healthy_leaf, healthy_l};
+}
+
+/// The grey-only features against grey + each colour channel (with its mean and standard
+/// deviation, and for each channel also without them), `base` otherwise; then a table.
+void compareColourChannels(const char* render, const std::vector<Shot>& shots,
+                           const core::DiagnosisParams& base, int plants) {
+  std::vector<std::pair<std::string, Summary>> rows;
+  core::DiagnosisParams p = base;
+  p.colour_channel = core::ColourChannel::None;
+  char label[160];
+  std::snprintf(label, sizeof label, "%s, grey only%s", render,
+                base.colour_channel == core::ColourChannel::None ? " (= the defaults)" : "");
+  rows.emplace_back("grey only", evaluate(label, shots, p, plants));
+  for (const auto channel : core::colourChannels()) {
+    for (const bool stats : {true, false}) {
+      p.colour_channel = channel;
+      p.colour_statistics = stats;
+      const std::string name =
+          std::string("grey + ") + core::colourChannelName(channel) + (stats ? " + mean/std" : "");
+      std::snprintf(label, sizeof label, "%s, %s%s", render, name.c_str(),
+                    channel == base.colour_channel && stats == base.colour_statistics
+                        ? " (= the defaults)"
+                        : "");
+      rows.emplace_back(name, evaluate(label, shots, p, plants));
+    }
+  }
+  std::printf("\n%s: colour channels (per leaf image; per plant by mean log probability)\n",
+              render);
+  std::printf("  %-30s %7s %7s | %7s %7s %7s %7s %7s\n", "features", "image", "plant", "healthy",
+              "mild", "moder.", "strong", "");
+  for (const auto& [name, s] : rows) {
+    auto sev = [&](const std::map<std::string, Counts>& m, const char* bin) {
+      const auto it = m.find(bin);
+      return it == m.end() ? 0.0 : it->second.pct();
+    };
+    std::printf("  %-30s %6.1f%% %6.1f%% | %6.1f%% %6.1f%% %6.1f%% %6.1f%%  (plants)\n",
+                name.c_str(), s.leaf.pct(), s.plant_log.pct(), s.healthy_plant_log.pct(),
+                sev(s.plant_sev_log, "mild (<0.25)"), sev(s.plant_sev_log, "moderate"),
+                sev(s.plant_sev_log, "strong (>=0.6)"));
+    std::printf("  %-30s %7s %7s | %6.1f%% %6.1f%% %6.1f%% %6.1f%%  (images)\n", "", "", "",
+                s.healthy_leaf.pct(), sev(s.leaf_sev, "mild (<0.25)"), sev(s.leaf_sev, "moderate"),
+                sev(s.leaf_sev, "strong (>=0.6)"));
+  }
 }
 
 void benchGlcm() {
@@ -259,6 +312,7 @@ void benchFlat(int plants, int leaves, int days, std::uint64_t seed) {
   thesis.windows.side_px = kFlatWindowPx;
   thesis.windows.layout = core::WindowLayout::Centre;
   thesis.normalise_brightness = false;
+  thesis.colour_channel = core::ColourChannel::None;
   thesis.per_angle_features = false;
   thesis.glcm.distances = {1};
   thesis.combine_windows = core::PosteriorCombination::MeanProbability;  // one window: no effect
@@ -276,8 +330,13 @@ void benchFlat(int plants, int leaves, int days, std::uint64_t seed) {
   p.per_angle_features = true;
   evaluate("  + per-angle features", shots, p, plants);
   p.glcm.distances = {1, 3};
-  evaluate("  + distances 1 and 3 (= phenoarm's DiagnosisParams defaults but the window side)",
-           shots, p, plants);
+  evaluate(
+      "  + distances 1 and 3 (= phenoarm's DiagnosisParams defaults but the window side "
+      "and colour channel)",
+      shots, p, plants);
+  core::DiagnosisParams flat_defaults;
+  flat_defaults.windows.side_px = kFlatWindowPx;
+  compareColourChannels("flat", shots, flat_defaults, plants);
 }
 
 int bench3d(int plants, int leaves, int days, std::uint64_t seed) {
@@ -317,24 +376,29 @@ int bench3d(int plants, int leaves, int days, std::uint64_t seed) {
               hidden, shots.size());
   std::printf("thesis (single centre window, Gaussian naive Bayes, 3 days averaged): 87.8 %%\n");
   const core::DiagnosisParams defaults;
+  compareColourChannels("3d", shots, defaults, plants);
   // The window side (and, for the smaller ones, more windows along the leaf): the 3D leaves
   // are 7-40 mm wide and look narrower where folded or seen obliquely.
   const std::pair<int, int> choices[] = {{32, 5}, {48, 5}, {64, 5}, {96, 5}, {32, 9}, {48, 9}};
   for (const auto& [side, count] : choices) {
+    // Grey only, as when the side was chosen (TextureWindowParams::side_px's figures).
     core::DiagnosisParams p = defaults;
+    p.colour_channel = core::ColourChannel::None;
     p.windows.side_px = side;
     p.windows.count = count;
     char label[160];
-    std::snprintf(label, sizeof label, "3d, %d px windows (%.1f mm), %d along the leaf%s", side,
-                  side * 0.21, count,
+    std::snprintf(label, sizeof label,
+                  "3d, grey only, %d px windows (%.1f mm), %d along the leaf%s", side, side * 0.21,
+                  count,
                   side == defaults.windows.side_px && count == defaults.windows.count
-                      ? " (= the defaults)"
+                      ? " (= the default side)"
                       : "");
     evaluate(label, shots, p, plants);
   }
   core::DiagnosisParams thesis = defaults;
   thesis.windows.layout = core::WindowLayout::Centre;
   thesis.normalise_brightness = false;
+  thesis.colour_channel = core::ColourChannel::None;
   thesis.per_angle_features = false;
   thesis.glcm.distances = {1};
   thesis.combine_windows = core::PosteriorCombination::MeanProbability;

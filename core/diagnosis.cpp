@@ -3,22 +3,77 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/haralick_features.h"
 #include "core/image_io.h"
 
 namespace phenoarm::core {
 
+namespace {
+
+// The channel's names: every grey name prefixed "<channel>:".
+std::vector<std::string> prefixed(const std::vector<std::string>& names, ColourChannel c) {
+  std::vector<std::string> out;
+  for (const auto& n : names) out.push_back(std::string(colourChannelName(c)) + ":" + n);
+  return out;
+}
+
+// Mean and standard deviation of the window's channel values over its leaf pixels.
+std::pair<double, double> leafMeanStd(const TextureWindow& w) {
+  double sum = 0, sum2 = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < w.channel.size(); ++i) {
+    if (!w.mask.pixels[i]) continue;
+    sum += w.channel[i];
+    sum2 += static_cast<double>(w.channel[i]) * w.channel[i];
+    ++n;
+  }
+  if (n == 0) return {0.0, 0.0};
+  const double mean = sum / n;
+  return {mean, std::sqrt(std::max(0.0, sum2 / n - mean * mean))};
+}
+
+// The Haralick descriptor of one window's grey values, pairs inside its leaf mask.
+Result<std::vector<double>> windowDescriptor(const Image8& grey, const Image8& mask,
+                                             const GlcmParams& glcm, bool per_angle) {
+  auto levels = quantiseGrey(grey, glcm.levels);
+  if (!levels) return levels.error();
+  auto g = computeGlcm(*levels, glcm, &mask);
+  if (!g) return g.error();
+  return textureDescriptor(*g, per_angle).values;
+}
+
+}  // namespace
+
+std::vector<std::string> diagnosisFeatureNames(const DiagnosisParams& params) {
+  auto names = textureDescriptorNames(params.glcm.distances, params.glcm.angles_rad.size(),
+                                      params.per_angle_features);
+  const ColourChannel c = params.colour_channel;
+  if (c == ColourChannel::None) return names;
+  const auto colour = prefixed(names, c);
+  names.insert(names.end(), colour.begin(), colour.end());
+  if (params.colour_statistics) {
+    names.push_back(std::string(colourChannelName(c)) + ":mean");
+    names.push_back(std::string(colourChannelName(c)) + ":std");
+  }
+  return names;
+}
+
 Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams& params) {
   auto seg = segmentLeafImage(rgb, params.segmentation);
   if (!seg) return seg.error();
-  auto windows = extractTextureWindows(rgb, *seg, params.windows);
+  const ColourChannel channel = params.colour_channel;
+  const std::vector<float> colour = computeColourChannel(rgb, channel);
+  auto windows = extractTextureWindows(rgb, *seg, params.windows,
+                                       channel == ColourChannel::None ? nullptr : &colour);
   if (!windows) return windows.error();
   GlcmParams glcm = params.glcm;
   glcm.symmetric = true;
   glcm.normalise = true;
   LeafTexture out;
   out.segmentation = std::move(seg.value());
+  out.feature_names = diagnosisFeatureNames(params);
   for (auto& w : windows.value()) {
     if (params.normalise_brightness) {
       double sum = 0;
@@ -33,13 +88,20 @@ Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams&
       for (auto& v : w.grey.pixels)
         v = static_cast<std::uint8_t>(std::min(255.0, std::round(v * gain)));
     }
-    auto levels = quantiseGrey(w.grey, glcm.levels);
-    if (!levels) return levels.error();
-    auto g = computeGlcm(*levels, glcm, &w.mask);
-    if (!g) return g.error();
-    auto desc = textureDescriptor(*g, params.per_angle_features);
-    if (out.feature_names.empty()) out.feature_names = desc.names;
-    out.features.push_back(std::move(desc.values));
+    auto values = windowDescriptor(w.grey, w.mask, glcm, params.per_angle_features);
+    if (!values) return values.error();
+    if (channel != ColourChannel::None) {
+      const Image8 grey = colourWindowToGrey(w.channel, w.mask, colourChannelSpan(channel));
+      auto more = windowDescriptor(grey, w.mask, glcm, params.per_angle_features);
+      if (!more) return more.error();
+      values->insert(values->end(), more->begin(), more->end());
+      if (params.colour_statistics) {
+        const auto [mean, sd] = leafMeanStd(w);
+        values->push_back(mean);
+        values->push_back(sd);
+      }
+    }
+    out.features.push_back(std::move(values.value()));
     out.windows.push_back(std::move(w));
   }
   return out;

@@ -8,6 +8,7 @@
 #include "core/gaussian_naive_bayes.h"
 #include "core/glcm.h"
 #include "core/image8.h"
+#include "core/leaf_colour_channel.h"
 #include "core/leaf_image_segmentation.h"
 #include "core/result.h"
 #include "core/texture_windows.h"
@@ -52,20 +53,44 @@ struct DiagnosisParams {
   /// per_angle): windows are aligned with the leaf, so "across the veins" is one fixed angle.
   /// On in bench-diagnosis's best setting; the thesis averaged over directions (false).
   bool per_angle_features = true;
+  /// A colour channel whose GLCM features (same levels, distances, angles, per_angle_features)
+  /// follow the grey ones, named "<channel>:<grey name>", e.g. "greenness:contrast_d1_a0".
+  /// The window's channel values become grey levels by colourWindowToGrey with
+  /// colourChannelSpan. None: grey only (the thesis, and model files without the key).
+  /// Hue by default: on bench-diagnosis's 3d renders (48 + 48 plants, 2 top leaves, 3 days,
+  /// the odd plants held out) grey + hue called per plant 87.5 % right against grey-only's
+  /// 81.2 % (per image 80.9 % against 76.4 %) with seed 1, 85.4 % against 75.0 % (81.9 %
+  /// against 67.4 %) with seed 2 and, on seed 3 not used to choose channel or span, 83.3 %
+  /// against 70.8 % (80.7 % against 67.4 %); on the flat renders 93.8 % against 89.6 % (per
+  /// image 88.5 % against 89.2 %). Mild symptoms (severity < 0.25) stay mostly missed either
+  /// way. Greenness, a*, b* and saturation were no better than grey on 3d. The hue does not
+  /// change with the shading of a curved leaf, which grey does.
+  ColourChannel colour_channel = ColourChannel::Hue;
+  /// With a colour channel, also its mean and standard deviation over the window's leaf
+  /// pixels in channel units ("<channel>:mean", "<channel>:std"): how pale the window is
+  /// overall, which the median-centred GLCM does not see. Two columns next to 208 GLCM ones:
+  /// in bench-diagnosis they changed no call (nor did they help alone with grey); kept on as
+  /// they cost nothing and carry the absolute colour a real camera's leaves may differ in.
+  bool colour_statistics = true;
   PosteriorCombination combine_windows = PosteriorCombination::MeanLogProbability;
 };
+
+/// The feature columns extractLeafTexture produces with `params`: the grey descriptor's names
+/// (textureDescriptorNames), then the colour channel's, then its statistics.
+std::vector<std::string> diagnosisFeatureNames(const DiagnosisParams& params);
 
 /// The texture of one leaf image: one descriptor per window.
 struct LeafTexture {
   LeafImageSegmentation segmentation;
   std::vector<TextureWindow> windows;  ///< in the order of `features`
   std::vector<std::string> feature_names;
-  std::vector<std::vector<double>> features;  ///< [window][feature], angle-averaged Haralick
+  std::vector<std::vector<double>> features;  ///< [window][feature], diagnosisFeatureNames
 };
 
 /// Segments the leaf, cuts the windows and computes their Haralick descriptors (grey levels
-/// quantised uniformly, pairs counted inside the leaf mask only). Fails as segmentLeafImage
-/// and extractTextureWindows do.
+/// quantised uniformly, pairs counted inside the leaf mask only), on the grey image and, with
+/// params.colour_channel, on that channel. Fails as segmentLeafImage and
+/// extractTextureWindows do.
 Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams& params = {});
 
 /// Combines posteriors (each over the same classes, summing to 1) by `rule`; the result sums

@@ -7,7 +7,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
-#include "core/haralick_features.h"
 
 namespace phenoarm::core {
 namespace {
@@ -58,6 +57,8 @@ std::string diagnosisModelToJson(const DiagnosisModel& m) {
   t["combine_windows"] = combineName(p.combine_windows);
   t["normalise_brightness"] = p.normalise_brightness;
   t["per_angle_features"] = p.per_angle_features;
+  t["colour_channel"] = colourChannelName(p.colour_channel);
+  t["colour_statistics"] = p.colour_statistics;
   t["segmentation"] = {{"method", methodName(p.segmentation.method)},
                        {"min_exg", p.segmentation.min_exg},
                        {"max_exg", p.segmentation.max_exg},
@@ -122,6 +123,17 @@ Result<DiagnosisModel> diagnosisModelFromJson(const std::string& text, const std
                             : PosteriorCombination::MeanProbability;
     p.normalise_brightness = t.at("normalise_brightness").get<bool>();
     p.per_angle_features = t.at("per_angle_features").get<bool>();
+    // Added after schema 1 without a version bump: a file without it is grey-only (all
+    // files before it were), and an older phenoarm reading a colour model rejects it by its
+    // feature_names instead of misreading it.
+    const std::string channel = t.value("colour_channel", "none");
+    const auto parsed = colourChannelFromName(channel);
+    if (!parsed) {
+      return bad(origin, "unknown colour_channel '" + channel +
+                             "' (none, greenness, hue, lab_a, lab_b, saturation)");
+    }
+    p.colour_channel = *parsed;
+    p.colour_statistics = t.value("colour_statistics", false);
     const auto& s = t.at("segmentation");
     p.segmentation.method = s.at("method").get<std::string>() == "hsv"
                                 ? LeafSegmentationMethod::HsvThreshold
@@ -165,12 +177,10 @@ Result<DiagnosisModel> diagnosisModelFromJson(const std::string& text, const std
     return bad(origin, "positive_class '" + m.positive_class + "' is not one of the classes");
   }
   // The texture settings must produce exactly the stored feature columns.
-  const auto expected = textureDescriptorNames(
-      m.params.glcm.distances, m.params.glcm.angles_rad.size(), m.params.per_angle_features);
-  if (expected != c.feature_names) {
-    return bad(
-        origin,
-        "feature_names do not match the texture settings (distances, angles, per_angle_features)");
+  if (diagnosisFeatureNames(m.params) != c.feature_names) {
+    return bad(origin,
+               "feature_names do not match the texture settings (distances, angles, "
+               "per_angle_features, colour_channel, colour_statistics)");
   }
   return m;
 }

@@ -13,7 +13,8 @@ namespace phenoarm::core {
 /// ("phenoarm-leaf-diagnosis"), "classes", "positive_class", "feature_names", the classifier
 /// ("prior", "class_count", "mean", "variance", "epsilon": [class][feature]) and the
 /// extraction settings ("texture": levels, distances, angles_rad, window layout/side/count,
-/// segmentation method and thresholds).
+/// colour_channel and colour_statistics, segmentation method and thresholds). A file without
+/// "colour_channel" (written before it existed) reads as grey-only.
 std::string diagnosisModelToJson(const DiagnosisModel& model);
 
 /// Parses a model file's text; `origin` names it in messages. Fails with Unsupported for a

@@ -11,8 +11,9 @@ namespace phenoarm::core {
 namespace {
 
 // Samples a side x side square centred at (cx, cy) whose x axis has direction `angle`.
-TextureWindow cutWindow(const cv::Mat& grey, const cv::Mat& mask, double cx, double cy,
-                        double angle, int side) {
+// `channel` (CV_32FC1) is cut too when not empty.
+TextureWindow cutWindow(const cv::Mat& grey, const cv::Mat& mask, const cv::Mat& channel, double cx,
+                        double cy, double angle, int side) {
   TextureWindow w;
   w.centre_x = cx;
   w.centre_y = cy;
@@ -28,6 +29,12 @@ TextureWindow cutWindow(const cv::Mat& grey, const cv::Mat& mask, double cx, dou
                  cv::BORDER_CONSTANT, 0);
   cv::warpAffine(mask, m, cv::Mat(M), m.size(), cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
                  cv::BORDER_CONSTANT, 0);
+  if (!channel.empty()) {
+    w.channel.assign(static_cast<std::size_t>(side) * side, 0.0f);
+    cv::Mat ch(side, side, CV_32FC1, w.channel.data());
+    cv::warpAffine(channel, ch, cv::Mat(M), ch.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                   cv::BORDER_CONSTANT, 0);
+  }
   w.leaf_fraction = cv::countNonZero(m) / static_cast<double>(side * side);
   return w;
 }
@@ -36,13 +43,18 @@ TextureWindow cutWindow(const cv::Mat& grey, const cv::Mat& mask, double cx, dou
 
 Result<std::vector<TextureWindow>> extractTextureWindows(const Image8& image,
                                                          const LeafImageSegmentation& leaf,
-                                                         const TextureWindowParams& params) {
+                                                         const TextureWindowParams& params,
+                                                         const std::vector<float>* channel) {
   if (image.channels != 3 || image.empty()) {
     return makeError(ErrorCode::InvalidInput, "Texture windows need a non-empty RGB image.");
   }
   if (leaf.mask.width != image.width || leaf.mask.height != image.height ||
       leaf.mask.channels != 1) {
     return makeError(ErrorCode::InvalidInput, "The leaf mask does not match the image size.");
+  }
+  if (channel && channel->size() != static_cast<std::size_t>(image.width) * image.height) {
+    return makeError(ErrorCode::InvalidInput,
+                     "The colour channel does not have one value per image pixel.");
   }
   if (params.side_px < 8 || params.count < 1) {
     return makeError(ErrorCode::InvalidInput, "Texture windows need side_px >= 8 and count >= 1.");
@@ -53,6 +65,9 @@ Result<std::vector<TextureWindow>> extractTextureWindows(const Image8& image,
                      const_cast<std::uint8_t*>(leaf.mask.pixels.data()));
   cv::Mat grey;
   cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
+  const cv::Mat chan =
+      channel ? cv::Mat(image.height, image.width, CV_32FC1, const_cast<float*>(channel->data()))
+              : cv::Mat();
 
   const double angle = leaf.axis_angle_rad;
   const double ax = std::cos(angle), ay = std::sin(angle);
@@ -63,7 +78,7 @@ Result<std::vector<TextureWindow>> extractTextureWindows(const Image8& image,
 
   if (params.layout == WindowLayout::Centre) {
     const double cx = (image.width - 1) / 2.0, cy = (image.height - 1) / 2.0;
-    TextureWindow w = cutWindow(grey, mask, cx, cy, angle, params.side_px);
+    TextureWindow w = cutWindow(grey, mask, chan, cx, cy, angle, params.side_px);
     w.along_px = (cx - leaf.centroid_x) * ax + (cy - leaf.centroid_y) * ay;
     keep(std::move(w));
   } else {
@@ -101,7 +116,7 @@ Result<std::vector<TextureWindow>> extractTextureWindows(const Image8& image,
         const double across = sum / n;
         const double cx = leaf.centroid_x + t * ax - across * ay;
         const double cy = leaf.centroid_y + t * ay + across * ax;
-        TextureWindow w = cutWindow(grey, mask, cx, cy, angle, params.side_px);
+        TextureWindow w = cutWindow(grey, mask, chan, cx, cy, angle, params.side_px);
         w.along_px = t;
         keep(std::move(w));
       }

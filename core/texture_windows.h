@@ -51,14 +51,19 @@ struct TextureWindow {
   double leaf_fraction = 0;
   Image8 grey;  ///< side x side luma (0.299 R + 0.587 G + 0.114 B), bilinear
   Image8 mask;  ///< side x side, 255 = leaf
+  /// side x side values of the colour channel handed to extractTextureWindows (bilinear,
+  /// row-major); empty without one.
+  std::vector<float> channel;
 };
 
-/// Cuts the windows of `params.layout` out of `rgb`. Fails with InvalidInput for a
-/// non-RGB image, a mask of another size or a side < 8 px, and with NotFound when no window
+/// Cuts the windows of `params.layout` out of `rgb` and, when given, out of `channel` (one
+/// value per pixel of `rgb`, row-major, e.g. computeColourChannel's) with the same sampling.
+/// Fails with InvalidInput for a non-RGB image, a mask or channel of another size or a side
+/// < 8 px, and with NotFound when no window
 /// reaches min_leaf_fraction ("the leaf is too narrow for <side> px windows: use smaller
 /// windows or move the camera closer").
-Result<std::vector<TextureWindow>> extractTextureWindows(const Image8& rgb,
-                                                         const LeafImageSegmentation& leaf,
-                                                         const TextureWindowParams& params = {});
+Result<std::vector<TextureWindow>> extractTextureWindows(
+    const Image8& rgb, const LeafImageSegmentation& leaf, const TextureWindowParams& params = {},
+    const std::vector<float>* channel = nullptr);
 
 }  // namespace phenoarm::core

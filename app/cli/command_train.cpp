@@ -17,6 +17,7 @@
 #include "core/elisa_results.h"
 #include "core/file_io.h"
 #include "core/image_io.h"
+#include "core/leaf_colour_channel.h"
 #include "core/truth.h"
 
 namespace phenoarm::app {
@@ -29,7 +30,8 @@ constexpr const char* kUsage =
     "       phenoarm-cli train --sessions SESSION_DIR... --labels ELISA.csv|truth\n"
     "                          [--threshold OD] --out MODEL.json [OPTIONS]\n"
     "  options: [--windows centre|along] [--window-px N] [--window-count N] [--grey-levels G]\n"
-    "           [--distances D1,D2,...] [--folds K]\n"
+    "           [--distances D1,D2,...] [--channel none|greenness|hue|lab_a|lab_b|saturation]\n"
+    "           [--folds K]\n"
     "  Trains the leaf diagnosis (Gaussian naive Bayes on Haralick texture features) from DIR,\n"
     "  which holds healthy/ and infected/ with leaf images (PNG, JPEG, TIFF), e.g. written by\n"
     "  'phenoarm-cli simulate-leaves', or from sessions (or folders of them):\n"
@@ -46,9 +48,13 @@ constexpr const char* kUsage =
     "  versioned model file MODEL.json (for 'phenoarm-cli diagnose').\n"
     "  --windows       centre: the thesis's single square at the centre; along: windows along\n"
     "                  the leaf (default)\n"
-    "  --window-px N   window side in pixels (default 96); --window-count N windows along (5)\n"
+    "  --window-px N   window side in pixels (default 48); --window-count N windows along (5)\n"
     "  --grey-levels G GLCM grey levels, 2..256 (default 32)\n"
     "  --distances     GLCM pixel distances (default 1,3)\n"
+    "  --channel C     also the GLCM features, mean and std of colour channel C (greenness\n"
+    "                  g/(r+g+b), HSV hue or saturation, CIELAB a* or b*), where the mosaic's\n"
+    "                  chlorotic streaks show better than in grey (default hue, the best\n"
+    "                  on simulated leaves); none: grey only (the thesis)\n"
     "  --folds K       cross-validation folds (default 5). Images named PLANTID_*.png, and the\n"
     "                  sessions of one plant, are kept in one fold per plant, so the accuracy is\n"
     "                  that on unseen plants.\n"
@@ -101,6 +107,15 @@ core::Status readTextureOptions(const Args& args, core::DiagnosisParams& params)
   auto levels = args.integer("grey-levels", params.glcm.levels, 2, 256);
   if (!levels) return levels.error();
   params.glcm.levels = static_cast<int>(*levels);
+  if (auto c = args.value("channel")) {
+    const auto channel = core::colourChannelFromName(*c);
+    if (!channel) {
+      return core::makeError(
+          core::ErrorCode::InvalidInput,
+          "--channel must be none, greenness, hue, lab_a, lab_b or saturation, not '" + *c + "'");
+    }
+    params.colour_channel = *channel;
+  }
   if (auto d = args.value("distances")) {
     auto distances = parseDistances(*d);
     if (!distances) return distances.error();
@@ -199,10 +214,11 @@ std::vector<TrainingImage> imagesFromSessions(const std::vector<fs::path>& sessi
 
 int runTrainCommand(int argc, char** argv) {
   int exit_code = 0;
-  auto args = parseCommandArgs(argc, argv, "train", kUsage,
-                               {"images", "sessions", "labels", "threshold", "out", "windows",
-                                "window-px", "window-count", "grey-levels", "distances", "folds"},
-                               {}, exit_code);
+  auto args =
+      parseCommandArgs(argc, argv, "train", kUsage,
+                       {"images", "sessions", "labels", "threshold", "out", "windows", "window-px",
+                        "window-count", "grey-levels", "distances", "channel", "folds"},
+                       {}, exit_code);
   if (!args) return exit_code;
   auto fail = [](const std::string& message) {
     std::cerr << "phenoarm-cli train: " << message << "\n";

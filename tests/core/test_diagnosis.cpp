@@ -80,3 +80,34 @@ TEST(Diagnosis, TrainingFolderErrorsSayWhatToDo) {
   phenoarm::testing::TempDir dir("diagnosis_empty");
   EXPECT_FALSE(phenoarm::core::trainDiagnosisFromFolder(dir.path()).ok());
 }
+
+// A colour channel appends columns and leaves the grey ones as they were.
+TEST(Diagnosis, ColourChannelAppendsItsColumnsToTheGreyOnes) {
+  namespace dev = phenoarm::devices;
+  dev::SimLeafAppearance a;
+  a.seed = 77;
+  a.infected = true;
+  a.severity = 0.5;
+  const auto rgb = dev::renderSimLeaf(dev::SimDslrCamera{}, a);
+  phenoarm::core::DiagnosisParams grey;
+  grey.colour_channel = phenoarm::core::ColourChannel::None;
+  phenoarm::core::DiagnosisParams colour = grey;
+  colour.colour_channel = phenoarm::core::ColourChannel::Greenness;
+  auto g = phenoarm::core::extractLeafTexture(rgb, grey);
+  auto c = phenoarm::core::extractLeafTexture(rgb, colour);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_EQ(c->feature_names, phenoarm::core::diagnosisFeatureNames(colour));
+  // Grey columns twice (grey, greenness) plus mean and std.
+  ASSERT_EQ(c->feature_names.size(), 2 * g->feature_names.size() + 2);
+  ASSERT_EQ(c->features.size(), g->features.size());
+  for (std::size_t w = 0; w < g->features.size(); ++w) {
+    ASSERT_EQ(c->features[w].size(), c->feature_names.size());
+    for (std::size_t k = 0; k < g->feature_names.size(); ++k)
+      EXPECT_EQ(c->features[w][k], g->features[w][k]) << g->feature_names[k];
+    // The greenness of a green leaf: above the grey point 1/3, below pure green 1.
+    const double mean = c->features[w][c->feature_names.size() - 2];
+    EXPECT_GT(mean, 1.0 / 3.0);
+    EXPECT_LT(mean, 1.0);
+  }
+}

@@ -18,6 +18,7 @@ DiagnosisModel smallModel() {
   DiagnosisModel m;
   m.params.glcm.distances = {1};
   m.params.per_angle_features = false;
+  m.params.colour_channel = phenoarm::core::ColourChannel::None;
   auto& c = m.classifier;
   c.classes = {"healthy", "infected"};
   for (const auto& n : phenoarm::core::haralickFeatureNames()) c.feature_names.push_back(n + "_d1");
@@ -100,4 +101,56 @@ TEST(DiagnosisModelJson, SavesAndLoads) {
   auto back = phenoarm::core::loadDiagnosisModel(dir.path() / "m.json");
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_FALSE(phenoarm::core::loadDiagnosisModel(dir.path() / "missing.json").ok());
+}
+
+TEST(DiagnosisModelJson, ColourChannelRoundTrips) {
+  DiagnosisModel m = smallModel();
+  m.params.colour_channel = phenoarm::core::ColourChannel::LabA;
+  m.params.colour_statistics = true;
+  m.classifier.feature_names = phenoarm::core::diagnosisFeatureNames(m.params);
+  // 13 grey columns, 13 "lab_a:" ones, mean and std.
+  ASSERT_EQ(m.classifier.feature_names.size(), 28u);
+  EXPECT_EQ(m.classifier.feature_names[13], "lab_a:" + m.classifier.feature_names[0]);
+  EXPECT_EQ(m.classifier.feature_names.back(), "lab_a:std");
+  const std::size_t nf = m.classifier.feature_names.size();
+  m.classifier.mean = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 2.0)};
+  m.classifier.variance = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 4.0)};
+  const std::string text = diagnosisModelToJson(m);
+  EXPECT_EQ(nlohmann::json::parse(text)["texture"]["colour_channel"], "lab_a");
+  auto back = diagnosisModelFromJson(text, "m");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->params.colour_channel, phenoarm::core::ColourChannel::LabA);
+  EXPECT_TRUE(back->params.colour_statistics);
+  EXPECT_EQ(back->classifier.feature_names, m.classifier.feature_names);
+  // Without the statistics the two last columns are not produced: rejected.
+  auto j = nlohmann::json::parse(text);
+  j["texture"]["colour_statistics"] = false;
+  EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
+  j = nlohmann::json::parse(text);
+  j["texture"]["colour_channel"] = "infrared";
+  auto unknown = diagnosisModelFromJson(j.dump(), "m");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("colour_channel 'infrared'"), std::string::npos);
+}
+
+// Files written before the colour channel existed have neither key and are grey-only; a
+// colour model whose key was lost is rejected, not read as grey.
+TEST(DiagnosisModelJson, FilesWithoutTheColourChannelReadAsGreyOnly) {
+  auto j = nlohmann::json::parse(diagnosisModelToJson(smallModel()));
+  j["texture"].erase("colour_channel");
+  j["texture"].erase("colour_statistics");
+  EXPECT_EQ(j["schema_version"], 1);
+  auto old = diagnosisModelFromJson(j.dump(), "old.json");
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_EQ(old->params.colour_channel, phenoarm::core::ColourChannel::None);
+
+  DiagnosisModel m = smallModel();
+  m.params.colour_channel = phenoarm::core::ColourChannel::Greenness;
+  m.classifier.feature_names = phenoarm::core::diagnosisFeatureNames(m.params);
+  const std::size_t nf = m.classifier.feature_names.size();
+  m.classifier.mean = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 2.0)};
+  m.classifier.variance = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 1.0)};
+  j = nlohmann::json::parse(diagnosisModelToJson(m));
+  j["texture"].erase("colour_channel");
+  EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
 }
