@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The leaf half of StationWorker: Acquire (locate the leaf target), Take color image and
 // Gripping, on the worker's thread with the arm it holds.
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <memory>
 
