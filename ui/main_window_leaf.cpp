@@ -15,6 +15,7 @@
 #include "calibration/calibration_store.h"
 #include "core/diagnosis_model_json.h"
 #include "core/session_diagnosis.h"
+#include "core/traits_io.h"
 #include "ui/connection_panel.h"
 #include "ui/leaf_panel.h"
 #include "ui/main_window.h"
@@ -139,9 +140,11 @@ void MainWindow::diagnoseSession() {
       leaf_panel_->showNote(QString());
       showError(tr("Diagnosis of %1 failed: %2").arg(dir, QString::fromStdString(result.error().message)));
     } else if (dir == session_dir_) {
-      const int leaf = leaf_panel_->selectedLeaf();
-      if (const QString problem = loadResults(); !problem.isEmpty()) showError(problem);
-      leaf_panel_->selectLeaf(leaf);
+      // Only the diagnosis block changed: the 3D results and the table stay as they are.
+      if (auto traits = core::readTraits(std::filesystem::path(dir.toStdString())); traits)
+        leaf_panel_->showDiagnosis(traits->diagnosis);
+      else
+        showError(QString::fromStdString(traits.error().message));
       leaf_panel_->showNote(tr("Diagnosed %1 leaf images.").arg(result->leaves_diagnosed));
       appendLog(tr("diagnosis %1: %2").arg(dir, QString::fromStdString(result->call)));
     }
