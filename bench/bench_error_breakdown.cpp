@@ -3,13 +3,15 @@
 // (taken from the simulator's truth labels, so segmentation cannot err) next to the full
 // pipeline, with signed errors, and the leaves the pipeline missed or split.
 //
-// usage: bench-error-breakdown [--plants N] [--seed S] [--verbose 1]
+// usage: bench-error-breakdown [--plants N] [--seed S] [--verbose 1|2]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <numeric>
+#include <tuple>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -30,7 +32,7 @@ namespace fs = std::filesystem;
 struct Options {
   int plants = 32;
   int seed = 1000;
-  bool verbose = false;
+  int verbose = 0;  ///< 1: per plant and leaf; 2: also each measured organ's truth make-up
   double elevation_deg = devices::sim::ViewArc{}.elevation_deg;
   double distance_m = devices::sim::ViewArc{}.distance_m;
   double look_at_m = devices::sim::ViewArc{}.look_at_height_m;
@@ -42,7 +44,7 @@ Options parseOptions(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--plants")) o.plants = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--seed")) o.seed = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--verbose")) o.verbose = std::atoi(argv[i + 1]) != 0;
+    if (!std::strcmp(argv[i], "--verbose")) o.verbose = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--elevation")) o.elevation_deg = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--distance")) o.distance_m = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--look-at")) o.look_at_m = std::atof(argv[i + 1]);
@@ -76,6 +78,32 @@ void printSigned(const char* title, std::vector<double> v) {
 }
 
 }  // namespace
+
+/// Per measured organ of `segmented`, which truth organs its points came from (a point's
+/// truth is that of the merged point at the same position: the pipeline moves no point).
+void printComposition(const core::LabelledCloud& segmented, const core::MergedCloud& merged,
+                      const std::vector<core::LabelImage>& labels) {
+  std::map<std::tuple<float, float, float>, std::uint32_t> truth_at;
+  for (std::size_t p = 0; p < merged.points_base.size(); ++p) {
+    const Eigen::Vector3f& q = merged.points_base[p];
+    truth_at[{q.x(), q.y(), q.z()}] = labels[merged.view_index[p]].labels[merged.pixel_index[p]];
+  }
+  std::map<std::uint32_t, std::map<std::uint32_t, int>> make_up;
+  for (const core::LabelledPoint& q : segmented) {
+    const auto it = truth_at.find({q.x, q.y, q.z});
+    ++make_up[q.label][it == truth_at.end() ? 9999u : it->second];
+  }
+  const auto name = [](std::uint32_t l) {
+    return l == core::kLabelStem ? std::string("stem")
+           : core::isLeafLabel(l) ? "leaf" + std::to_string(l - core::kLabelLeafBase)
+           : l == 9999u ? std::string("?") : std::string("bg");
+  };
+  for (const auto& [measured, truths] : make_up) {
+    std::printf("   measured %-6s <-", name(measured).c_str());
+    for (const auto& [t, n] : truths) std::printf(" %s %d", name(t).c_str(), n);
+    std::printf("\n");
+  }
+}
 
 int main(int argc, char** argv) {
   const Options opt = parseOptions(argc, argv);
@@ -203,6 +231,12 @@ int main(int argc, char** argv) {
     }
     if (t.stem_diameter_m) diameter_mm.push_back((*t.stem_diameter_m - truth.stem_diameter_m) * 1000);
     if (t.stem_height_m) stem_err.push_back((*t.stem_height_m - truth.stem_height_m) / truth.stem_height_m * 100);
+    if (opt.verbose >= 2) {
+      printComposition(out->segmented, merged, labels);
+      std::printf("   truth bases z:");
+      for (const core::LeafTruth& leaf : truth.leaves) std::printf(" %.3f", leaf.base_base.z());
+      std::printf("\n");
+    }
     if (opt.verbose) {
       std::printf("plant %d V%d: truth %d measured %d missed", i, static_cast<int>(devices::sim::growthStageForSeed(seed)), truth.leaf_count,
                   t.leaf_count);

@@ -283,8 +283,8 @@ void rootCandidate(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis
 }
 
 /// Robust: trunk trace, leaf clusters rooted by their skeletons, top collar, whorl.
-void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trusted, const SegmentationParams& p,
-                   StemLeafSegmentation& out) {
+void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trusted, const Indices& mixed,
+                   const SegmentationParams& p, StemLeafSegmentation& out) {
   const double soil = out.soil_height_m;
   const std::optional<StemAxis> ransac = findStemAxis(pts, trusted, soil, p.trunk);
   StemTrunk trunk;
@@ -419,7 +419,11 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     leaf.midrib_base = std::move(c.midrib.polyline_base);
     out.leaves.push_back(std::move(leaf));
   }
-  if (whorl.points.size() >= p.min_leaf_points) out.leaves.push_back(std::move(whorl));
+  // A young plant's whorl is a tube a few millimetres across, seen mostly through mixed
+  // pixels: they count towards finding it (not towards its shape).
+  std::size_t whorl_seen = whorl.points.size();
+  for (std::size_t i : mixed) whorl_seen += pts[i].z() > top_collar + kWhorlAboveCollarM && trunk.contains(pts[i], p.trunk.slice_m);
+  if (whorl.points.size() >= p.min_whorl_trusted_points && whorl_seen >= p.min_leaf_points) out.leaves.push_back(std::move(whorl));
 }
 
 }  // namespace
@@ -432,10 +436,13 @@ StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_hei
   const std::vector<Eigen::Vector3f>& pts = cloud.points_base;
   const bool has_conf = cloud.confidence.size() == pts.size();
   std::vector<char> is_trusted(pts.size(), 0);
-  Indices trusted;
+  Indices trusted, mixed;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!pts[i].allFinite() || pts[i].z() < soil_height_m + params.soil_margin_m) continue;
-    if (has_conf && cloud.confidence[i] < params.min_confidence) continue;
+    if (has_conf && cloud.confidence[i] < params.min_confidence) {
+      mixed.push_back(i);
+      continue;
+    }
     is_trusted[i] = 1;
     trusted.push_back(i);
   }
@@ -446,7 +453,7 @@ StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_hei
   } else if (params.method == SegmentationMethod::Thesis) {
     segmentThesis(pts, trusted, params, out);
   } else {
-    segmentRobust(pts, trusted, params, out);
+    segmentRobust(pts, trusted, mixed, params, out);
   }
   if (out.leaves.empty() && trusted.size() >= params.min_leaf_points) out.warnings.push_back("segmentation: no leaf found");
   orderLeaves(out);

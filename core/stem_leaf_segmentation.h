@@ -41,6 +41,10 @@ struct SegmentationParams {
   double soil_margin_m = 0.004;
   double cluster_tolerance_m = 0.008;  ///< Euclidean clustering linkage distance
   std::size_t min_leaf_points = 6;     ///< smaller clusters are noise
+  /// Robust: the whorl (the trunk's column above the top collar) needs min_leaf_points
+  /// points counting its mixed ones (below min_confidence), of which at least this many
+  /// trusted to trace it: a V2 seedling's rolled whorl is a few millimetres across.
+  std::size_t min_whorl_trusted_points = 2;
   /// A cluster that does not touch the trunk (see max_attach_gap_m) needs this many points
   /// to count as a leaf whose base is hidden; smaller ones are noise or cut-off tips.
   std::size_t min_detached_leaf_points = 20;

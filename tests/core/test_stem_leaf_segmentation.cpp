@@ -26,13 +26,19 @@ constexpr double kTopCollar = 0.24;  // stem height 100 mm
 /// leaf at each collar on opposite sides, and the whorl leaf leaving the axis just above the
 /// top collar at `whorl_elevation`, drooping by 0.2 rad to its tip (1.5707 stays in the
 /// stem's column; 1.5 leans out of it near the tip, as a real whorl does).
-std::vector<Eigen::Vector3f> analyticSeedling(double whorl_elevation) {
+/// The seedling's stem and its two collared leaves, without the whorl.
+std::vector<Eigen::Vector3f> collaredSeedling() {
   auto pts = fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
   const auto surface = [](double az, double z) {
     return Eigen::Vector3d(0.8 + kStemRadius * std::cos(az), kStemRadius * std::sin(az), z);
   };
   fx::append(pts, fx::ribbonLeaf(surface(0.0, kLowerCollar), 0.0, 0.7, -0.3, 0.15, 0.015, 0.003, 0.001));
   fx::append(pts, fx::ribbonLeaf(surface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001));
+  return pts;
+}
+
+std::vector<Eigen::Vector3f> analyticSeedling(double whorl_elevation) {
+  auto pts = collaredSeedling();
   fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, whorl_elevation,
                                            whorl_elevation - 0.2, 0.12, 0.006, 0.003, 0.001));
   return pts;
@@ -162,6 +168,36 @@ TEST(StemLeafSegmentation, UntrustedPointsDoNotShapeTheSegmentation) {
   params.min_detached_leaf_points = 1;
   params.min_leaf_reach_m = 0;
   EXPECT_EQ(segmentStemLeaves(cloud, kSoil, params).leaves.size(), 4u) << "trusted, it would be";
+}
+
+TEST(StemLeafSegmentation, MixedPixelsRevealAThinWhorl) {
+  // Above the top collar a whorl too thin for the camera: 11 samples 3 mm apart on the axis,
+  // 2 of them trusted, the other 9 mixed pixels (confidence 0.3, below the 0.5 threshold).
+  MergedCloud cloud;
+  cloud.points_base = collaredSeedling();
+  cloud.confidence.assign(cloud.points_base.size(), 1.0f);
+  for (int k = 0; k < 11; ++k) {
+    cloud.points_base.emplace_back(0.8f, 0.0f, static_cast<float>(kTopCollar + 0.006 + 0.003 * k));
+    cloud.confidence.push_back(k == 3 || k == 10 ? 1.0f : 0.3f);
+  }
+  const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+  ASSERT_EQ(seg.leaves.size(), 3u) << "two collared leaves and the whorl";
+  EXPECT_TRUE(seg.leaves.back().whorl);
+  EXPECT_EQ(seg.leaves.back().points.size(), 2u) << "only the trusted samples shape it";
+  // Without the mixed pixels the 2 trusted samples are too few to be a leaf; nothing else
+  // changes (the mixed pixels shape nothing).
+  MergedCloud trusted_only = cloud;
+  trusted_only.points_base.clear();
+  trusted_only.confidence.clear();
+  for (std::size_t i = 0; i < cloud.points_base.size(); ++i) {
+    if (cloud.confidence[i] < 0.5f) continue;
+    trusted_only.points_base.push_back(cloud.points_base[i]);
+    trusted_only.confidence.push_back(1.0f);
+  }
+  const StemLeafSegmentation without = segmentStemLeaves(trusted_only, kSoil, analyticParams());
+  EXPECT_EQ(without.leaves.size(), 2u);
+  ASSERT_TRUE(seg.stem_top_z && without.stem_top_z);
+  EXPECT_DOUBLE_EQ(*seg.stem_top_z, *without.stem_top_z);
 }
 
 /// Simulated plants, the robust method on the merged, cropped views (mixed pixels left in:
