@@ -5,6 +5,7 @@ Run it after adding or renaming a parameter field, so traits.json keeps recordin
 parameter the pipeline used and settings files can set every one.
 """
 import re
+import sys
 import pathlib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -66,5 +67,13 @@ for header, name in STRUCTS:
 out += ["", "nlohmann::json pipelineParamsToJson(const PipelineParams& params) { return params; }", "",
         "PipelineParams pipelineParamsFromJson(const nlohmann::json& j) { return j.get<PipelineParams>(); }", "",
         "}  // namespace phenoarm::core", ""]
-(ROOT / "core/pipeline_params_json.cpp").write_text("\n".join(out))
-print("wrote core/pipeline_params_json.cpp")
+target = ROOT / "core/pipeline_params_json.cpp"
+if "--check" in sys.argv:
+    # The test suite runs this: a Params field added without regenerating would be missing
+    # from traits.json's "parameters".
+    if target.read_text() != "\n".join(out):
+        sys.exit("core/pipeline_params_json.cpp is out of date: run scripts/gen_pipeline_params_json.py")
+    print("core/pipeline_params_json.cpp is up to date")
+else:
+    target.write_text("\n".join(out))
+    print("wrote core/pipeline_params_json.cpp")

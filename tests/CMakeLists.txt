@@ -35,6 +35,11 @@ if(PHENOARM_BUILD_GUI)
   endif()
 endif()
 
+# traits.json records every pipeline parameter through generated code: it must be current.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME PipelineParamsJsonUpToDate
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/gen_pipeline_params_json.py --check)
+
 # The command line, end to end (simulate, process, export, evaluate, bad input).
 add_test(NAME CliEndToEnd COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/test_cli_end_to_end.sh $<TARGET_FILE:phenoarm-cli>)
 set_tests_properties(CliEndToEnd PROPERTIES TIMEOUT 300)
