@@ -282,6 +282,26 @@ void rootCandidate(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis
   c.steep = c.chord_elevation >= p.whorl_min_elevation_rad;
 }
 
+/// A long leaf whose base is hidden (its nearest point is farther from the trunk than
+/// max_attach_gap_m) does not set the top collar, yet often is the top collared leaf: then
+/// the collar found is the leaf below, and the stem short by a whole internode. Its collar
+/// lies below where its traced midrib starts, by the hidden horizontal stretch times the tangent of
+/// detached_insertion_elevation_rad (a leaf leaves the stem at least as steeply as it
+/// continues, so this is below the straight extension along its first direction). The top
+/// collar rises to the highest such estimate that lies above it; it never falls.
+void raiseCollarForDetachedLeaves(const std::vector<Candidate>& cands, const StemAxis& axis, const StemTrunk& trunk,
+                                  const SegmentationParams& p, double& top_collar) {
+  if (p.detached_insertion_elevation_rad <= 0) return;
+  for (const Candidate& c : cands) {
+    const bool detached = c.nearest > trunk.radius + p.max_attach_gap_m;
+    if (!detached || c.steep || c.reach - trunk.radius < p.min_collar_reach_m || c.midrib.polyline_base.size() < 2) continue;
+    const Eigen::Vector3d& start = c.midrib.polyline_base.front();
+    const double hidden = std::max(0.0, axis.distance(start) - axis.radius_m);
+    const double collar = std::min(c.base.z(), start.z() - hidden * std::tan(p.detached_insertion_elevation_rad));
+    top_collar = std::max(top_collar, collar);
+  }
+}
+
 /// Robust: trunk trace, leaf clusters rooted by their skeletons, top collar, whorl.
 void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trusted, const Indices& mixed,
                    const SegmentationParams& p, StemLeafSegmentation& out) {
@@ -371,6 +391,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     if (refit->radius_m <= p.trunk.min_radius_m) refit->radius_m = axis->radius_m;
     axis = refit;
   }
+  raiseCollarForDetachedLeaves(cands, *axis, trunk, p, top_collar);
   out.stem = axis;
   if (top_collar < soil) {
     top_collar = trunk.z.back();

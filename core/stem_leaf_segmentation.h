@@ -69,6 +69,10 @@ struct SegmentationParams {
   /// Only leaves whose nearest point lies within this distance of the trunk surface set the
   /// top collar (a blade cut off from the stem by an occluder has an uncertain base).
   double max_attach_gap_m = 0.025;
+  /// A longer leaf farther away than that may still be the top collared one: its collar is
+  /// estimated below its first traced point assuming the hidden part rose at this elevation
+  /// (see raiseCollarForDetachedLeaves); 0 turns this off.
+  double detached_insertion_elevation_rad = 0.87;
   /// Pieces of one leaf (cut by an occluder or a thin stretch) are joined across gaps up to
   /// this size when one of them is small (fewer than fragment_max_points) or does not touch
   /// the trunk.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/stem_leaf_segmentation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -168,6 +169,31 @@ TEST(StemLeafSegmentation, UntrustedPointsDoNotShapeTheSegmentation) {
   params.min_detached_leaf_points = 1;
   params.min_leaf_reach_m = 0;
   EXPECT_EQ(segmentStemLeaves(cloud, kSoil, params).leaves.size(), 4u) << "trusted, it would be";
+}
+
+TEST(StemLeafSegmentation, ATopLeafWithAHiddenBaseStillSetsTheTopCollar) {
+  // The seedling with the top collared leaf's first 35 mm out from the stem hidden (an
+  // occluder): its nearest point is then farther from the trunk than the 25 mm attach gap.
+  auto pts = analyticSeedling(1.5);
+  pts.erase(std::remove_if(pts.begin(), pts.end(),
+                           [](const Eigen::Vector3f& q) {
+                             const double r = std::hypot(q.x() - 0.8, q.y());
+                             return q.x() < 0.8f - kStemRadius && q.z() > kTopCollar - 0.01 && r < 0.035;
+                           }),
+            pts.end());
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, analyticParams());
+  ASSERT_EQ(seg.leaves.size(), 3u);
+  ASSERT_TRUE(seg.stem_top_z.has_value());
+  // The blade leaves its collar at 0.9 rad and flattens outwards, so over the hidden part it
+  // rose less steeply than the 50 deg assumed: the estimate is low, but by millimetres, not
+  // by the whole 70 mm internode down to the lower collar.
+  EXPECT_LT(*seg.stem_top_z, kTopCollar + 0.002);
+  EXPECT_GT(*seg.stem_top_z, kTopCollar - 0.015);
+  SegmentationParams off = analyticParams();
+  off.detached_insertion_elevation_rad = 0;
+  const StemLeafSegmentation without = segmentStemLeaves(pts, kSoil, off);
+  ASSERT_TRUE(without.stem_top_z.has_value());
+  EXPECT_NEAR(*without.stem_top_z, kLowerCollar, 0.01) << "without the rule the lower leaf sets the collar";
 }
 
 TEST(StemLeafSegmentation, MixedPixelsRevealAThinWhorl) {
