@@ -46,8 +46,11 @@ struct SegmentationParams {
   /// trusted to trace it: a V2 seedling's rolled whorl is a few millimetres across.
   std::size_t min_whorl_trusted_points = 2;
   /// A cluster that does not touch the trunk (see max_attach_gap_m) needs this many points
-  /// to count as a leaf whose base is hidden; smaller ones are noise or cut-off tips.
-  std::size_t min_detached_leaf_points = 20;
+  /// to count as a leaf whose base is hidden; smaller ones are noise or cut-off tips. A
+  /// short, narrow bottom leaf is mostly mixed pixels and keeps only 10-25 trusted ones: at
+  /// 20, 12 of 320 simulated plants lost it (bench-pipeline --plants 320: leaf count exact
+  /// 85.3 % at 20, 87.2 % at 10, spurious leaves 17 and 18).
+  std::size_t min_detached_leaf_points = 10;
 
   // Thesis method.
   double thesis_bin_m = 0.004;              ///< histogram bin along each horizontal axis
