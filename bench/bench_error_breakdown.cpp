@@ -4,6 +4,8 @@
 // pipeline, with signed errors, and the leaves the pipeline missed or split.
 //
 // usage: bench-error-breakdown [--plants N] [--seed S] [--verbose 1|2]
+// --verbose 2 adds, per plant, what the views saw of each truth organ and which truth organs
+// each measured organ's points came from (where a leaf was lost: unseen, or merged).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -79,8 +81,9 @@ void printSigned(const char* title, std::vector<double> v) {
 
 }  // namespace
 
-/// Per measured organ of `segmented`, which truth organs its points came from (a point's
-/// truth is that of the merged point at the same position: the pipeline moves no point).
+/// Per truth organ, how many of its points the views saw, trusted and kept; per measured organ
+/// of `segmented`, which truth organs its points came from (a point's truth is that of the
+/// merged point at the same position: the pipeline moves no point).
 void printComposition(const core::LabelledCloud& segmented, const core::MergedCloud& merged,
                       const std::vector<core::LabelImage>& labels) {
   std::map<std::tuple<float, float, float>, std::uint32_t> truth_at;
@@ -88,16 +91,30 @@ void printComposition(const core::LabelledCloud& segmented, const core::MergedCl
     const Eigen::Vector3f& q = merged.points_base[p];
     truth_at[{q.x(), q.y(), q.z()}] = labels[merged.view_index[p]].labels[merged.pixel_index[p]];
   }
+  // What the camera saw of each truth organ: merged points, trusted ones, kept by cleaning.
+  std::map<std::uint32_t, int> seen, trusted, kept;
+  for (std::size_t p = 0; p < merged.points_base.size(); ++p) {
+    if (!merged.points_base[p].allFinite()) continue;
+    const std::uint32_t l = labels[merged.view_index[p]].labels[merged.pixel_index[p]];
+    ++seen[l];
+    trusted[l] += merged.confidence[p] >= 0.5f;
+  }
+  constexpr std::uint32_t kUnknown = 0xffffffffu;  // not a merged point (none expected)
   std::map<std::uint32_t, std::map<std::uint32_t, int>> make_up;
   for (const core::LabelledPoint& q : segmented) {
     const auto it = truth_at.find({q.x, q.y, q.z});
-    ++make_up[q.label][it == truth_at.end() ? 9999u : it->second];
+    const std::uint32_t truth = it == truth_at.end() ? kUnknown : it->second;
+    ++kept[truth];
+    ++make_up[q.label][truth];
   }
   const auto name = [](std::uint32_t l) {
     return l == core::kLabelStem ? std::string("stem")
            : core::isLeafLabel(l) ? "leaf" + std::to_string(l - core::kLabelLeafBase)
-           : l == 9999u ? std::string("?") : std::string("bg");
+           : l == kUnknown ? std::string("?") : std::string("bg");
   };
+  for (const auto& [l, n] : seen) {
+    if (l != core::kLabelBackground) std::printf("   truth %-6s merged %d, trusted %d, kept %d\n", name(l).c_str(), n, trusted[l], kept[l]);
+  }
   for (const auto& [measured, truths] : make_up) {
     std::printf("   measured %-6s <-", name(measured).c_str());
     for (const auto& [t, n] : truths) std::printf(" %s %d", name(t).c_str(), n);
