@@ -8,7 +8,9 @@
 // - 3d: simulated maize plants seen by the station's DSLR from 200 mm along the true normal
 //   at the centre of their top leaves (simulatePlantLeafShots, what simulate-leaves --render 3d
 //   writes), the texture window side swept, and the thesis's setting.
-// Both compare grey-only features with grey + each colour channel (DiagnosisParams::
+// 3d first steps from the former defaults to the whole-leaf colour anomaly features, the
+// edge split of the leaf mask and angle-averaged GLCM (one change at a time, a table). Both
+// renders compare grey-only features with grey + each colour channel (DiagnosisParams::
 // colour_channel), with and without the channel's mean/std, in a table at the end.
 // Prints accuracy per leaf image and per plant, per severity, next to the thesis's 87.8 %, how
 // many images had no usable window, and the time of feature extraction and of the GLCM on a
@@ -16,10 +18,16 @@
 //
 // usage: bench-diagnosis [plants_per_class=24] [leaves_per_plant=2] [days=3] [seed=1]
 //                        [renders=flat,3d]
+// renders "3d-quick": the 3d renders' whole-leaf feature table only. Environment:
+// PHENOARM_BENCH_CACHE=DIR keeps the 3d renders as PNG for repeated runs;
+// PHENOARM_BENCH_LIST_MISSES=1 lists each wrongly called test plant with its leaves' p.
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
@@ -28,6 +36,7 @@
 #include "core/diagnosis.h"
 #include "core/glcm.h"
 #include "core/haralick_features.h"
+#include "core/image_io.h"
 #include "devices/dslr/sim_dslr.h"
 #include "devices/dslr/sim_leaf_centre_shots.h"
 #include "devices/sim/seeded_random.h"
@@ -138,6 +147,12 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
     const auto l =
         core::diagnosePlant(*model, leaves, core::PosteriorCombination::MeanLogProbability);
     const bool okp = p->positive == s.infected, okl = l->positive == s.infected;
+    if (!okl && std::getenv("PHENOARM_BENCH_LIST_MISSES")) {
+      std::printf("    miss: plant %d severity %.2f p(infected) %.3g; leaves:", plant, s.severity,
+                  l->p_positive);
+      for (const auto& d : leaves) std::printf(" %.2g", d.p_positive);
+      std::printf("\n");
+    }
     plant_p.add(okp);
     plant_l.add(okl);
     if (s.infected) {
@@ -177,6 +192,26 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
   return {leaf_all, plant_l, leaf_sev, plant_sev_l, healthy_leaf, healthy_l};
 }
 
+/// Per leaf image and per plant (mean log probability), by severity.
+void printTable(const char* title, const std::vector<std::pair<std::string, Summary>>& rows) {
+  std::printf("\n%s (per leaf image; per plant by mean log probability)\n", title);
+  std::printf("  %-30s %7s %7s | %7s %7s %7s %7s %7s\n", "features", "image", "plant", "healthy",
+              "mild", "moder.", "strong", "");
+  for (const auto& [name, s] : rows) {
+    auto sev = [&](const std::map<std::string, Counts>& m, const char* bin) {
+      const auto it = m.find(bin);
+      return it == m.end() ? 0.0 : it->second.pct();
+    };
+    std::printf("  %-30s %6.1f%% %6.1f%% | %6.1f%% %6.1f%% %6.1f%% %6.1f%%  (plants)\n",
+                name.c_str(), s.leaf.pct(), s.plant_log.pct(), s.healthy_plant_log.pct(),
+                sev(s.plant_sev_log, "mild (<0.25)"), sev(s.plant_sev_log, "moderate"),
+                sev(s.plant_sev_log, "strong (>=0.6)"));
+    std::printf("  %-30s %7s %7s | %6.1f%% %6.1f%% %6.1f%% %6.1f%%  (images)\n", "", "", "",
+                s.healthy_leaf.pct(), sev(s.leaf_sev, "mild (<0.25)"), sev(s.leaf_sev, "moderate"),
+                sev(s.leaf_sev, "strong (>=0.6)"));
+  }
+}
+
 /// The grey-only features against grey + each colour channel (with its mean and standard
 /// deviation, and for each channel also without them), `base` otherwise; then a table.
 void compareColourChannels(const char* render, const std::vector<Shot>& shots,
@@ -201,23 +236,7 @@ void compareColourChannels(const char* render, const std::vector<Shot>& shots,
       rows.emplace_back(name, evaluate(label, shots, p, plants));
     }
   }
-  std::printf("\n%s: colour channels (per leaf image; per plant by mean log probability)\n",
-              render);
-  std::printf("  %-30s %7s %7s | %7s %7s %7s %7s %7s\n", "features", "image", "plant", "healthy",
-              "mild", "moder.", "strong", "");
-  for (const auto& [name, s] : rows) {
-    auto sev = [&](const std::map<std::string, Counts>& m, const char* bin) {
-      const auto it = m.find(bin);
-      return it == m.end() ? 0.0 : it->second.pct();
-    };
-    std::printf("  %-30s %6.1f%% %6.1f%% | %6.1f%% %6.1f%% %6.1f%% %6.1f%%  (plants)\n",
-                name.c_str(), s.leaf.pct(), s.plant_log.pct(), s.healthy_plant_log.pct(),
-                sev(s.plant_sev_log, "mild (<0.25)"), sev(s.plant_sev_log, "moderate"),
-                sev(s.plant_sev_log, "strong (>=0.6)"));
-    std::printf("  %-30s %7s %7s | %6.1f%% %6.1f%% %6.1f%% %6.1f%%  (images)\n", "", "", "",
-                s.healthy_leaf.pct(), sev(s.leaf_sev, "mild (<0.25)"), sev(s.leaf_sev, "moderate"),
-                sev(s.leaf_sev, "strong (>=0.6)"));
-  }
+  printTable((std::string(render) + ": colour channels").c_str(), rows);
 }
 
 void benchGlcm() {
@@ -315,6 +334,7 @@ void benchFlat(int plants, int leaves, int days, std::uint64_t seed) {
   thesis.colour_channel = core::ColourChannel::None;
   thesis.per_angle_features = false;
   thesis.glcm.distances = {1};
+  thesis.segmentation.split_at_edges = false;
   thesis.combine_windows = core::PosteriorCombination::MeanProbability;  // one window: no effect
   evaluate("single centre window, raw grey, angle-averaged, d = 1 (thesis)", shots, thesis, plants);
   core::DiagnosisParams p = thesis;
@@ -331,15 +351,38 @@ void benchFlat(int plants, int leaves, int days, std::uint64_t seed) {
   evaluate("  + per-angle features", shots, p, plants);
   p.glcm.distances = {1, 3};
   evaluate(
-      "  + distances 1 and 3 (= phenoarm's DiagnosisParams defaults but the window side "
-      "and colour channel)",
+      "  + distances 1 and 3 (= phenoarm's former defaults but the window side and colour "
+      "channel)",
       shots, p, plants);
   core::DiagnosisParams flat_defaults;
   flat_defaults.windows.side_px = kFlatWindowPx;
   compareColourChannels("flat", shots, flat_defaults, plants);
 }
 
-int bench3d(int plants, int leaves, int days, std::uint64_t seed) {
+/// The whole-leaf features, the edge split and angle-averaged GLCM, one change at a time from
+/// the former defaults (grey + hue per-angle GLCM windows only) to the current ones.
+void compareLeafFeatures(const std::vector<Shot>& shots, int plants) {
+  std::vector<std::pair<std::string, core::DiagnosisParams>> steps;
+  core::DiagnosisParams p;
+  p.leaf_colour_anomaly = false;
+  p.segmentation.split_at_edges = false;
+  p.per_angle_features = true;
+  steps.emplace_back("former defaults (windows only)", p);
+  p.leaf_colour_anomaly = true;
+  steps.emplace_back("+ leaf colour anomaly", p);
+  p.segmentation.split_at_edges = true;
+  steps.emplace_back("+ split at edges", p);
+  p.per_angle_features = false;
+  steps.emplace_back("+ angle-mean GLCM (= defaults)", p);
+  p.windows.count = 9;
+  steps.emplace_back("defaults, 9 windows", p);
+  std::vector<std::pair<std::string, Summary>> rows;
+  for (const auto& [name, params] : steps)
+    rows.emplace_back(name, evaluate(("3d, " + name).c_str(), shots, params, plants));
+  printTable("3d: whole-leaf features", rows);
+}
+
+int bench3d(int plants, int leaves, int days, std::uint64_t seed, bool quick) {
   std::printf("\n######## 3D: simulated plants seen by the station's DSLR ########\n");
   if (leaves > devices::kFewestSimPlantLeaves) {
     std::fprintf(stderr, "3d: at most %d leaves per plant\n", devices::kFewestSimPlantLeaves);
@@ -356,12 +399,39 @@ int bench3d(int plants, int leaves, int days, std::uint64_t seed) {
   for (int i = 0; i < 2 * plants; ++i) {
     const bool infected = i >= plants;
     const double severity = infected ? 0.05 + 0.95 * (i - plants + 0.5) / plants : 0.0;
+    // PHENOARM_BENCH_CACHE=DIR keeps the renders as PNG (lossless: the same pixels) for
+    // repeated runs while comparing settings.
+    const char* cache = std::getenv("PHENOARM_BENCH_CACHE");
+    const std::filesystem::path cache_dir =
+        cache ? std::filesystem::path(cache) /
+                    ("3d_s" + std::to_string(seed) + "_n" + std::to_string(plants) + "_l" +
+                     std::to_string(leaves) + "_d" + std::to_string(days))
+              : std::filesystem::path();
+    const auto cached = [&](int k) {
+      return cache_dir / ("p" + std::to_string(i) + "_" + std::to_string(k) + ".png");
+    };
+    if (cache && std::filesystem::exists(cached(leaves * days - 1))) {
+      for (int k = 0; k < leaves * days; ++k) {
+        auto img = core::readImage(cached(k));
+        if (!img) {
+          std::fprintf(stderr, "3d: cache: %s\n", img.error().message.c_str());
+          return 1;
+        }
+        shots.push_back({i, infected, severity, false, std::move(img.value())});
+      }
+      continue;
+    }
     auto leaf_shots = devices::simulatePlantLeafShots(
         (seed + 1) * 100000 + 50000 + static_cast<std::uint64_t>(i), infected, severity,
         seed * 1000003 + static_cast<std::uint64_t>(i) * 101, leaves, days);
     if (!leaf_shots) {
       std::fprintf(stderr, "3d: plant %d: %s\n", i, leaf_shots.error().message.c_str());
       return 1;
+    }
+    if (cache) {
+      std::filesystem::create_directories(cache_dir);
+      int k = 0;
+      for (const auto& ls : *leaf_shots) (void)core::writeImage(cached(k++), ls.rgb);
     }
     for (auto& ls : *leaf_shots) {
       hidden += ls.leaf_in_view != ls.leaf_index;
@@ -375,6 +445,8 @@ int bench3d(int plants, int leaves, int days, std::uint64_t seed) {
   std::printf("  %d of %zu shots show another leaf than the aimed one on the optical axis\n",
               hidden, shots.size());
   std::printf("thesis (single centre window, Gaussian naive Bayes, 3 days averaged): 87.8 %%\n");
+  compareLeafFeatures(shots, plants);
+  if (quick) return 0;
   const core::DiagnosisParams defaults;
   compareColourChannels("3d", shots, defaults, plants);
   // The window side (and, for the smaller ones, more windows along the leaf): the 3D leaves
@@ -401,6 +473,7 @@ int bench3d(int plants, int leaves, int days, std::uint64_t seed) {
   thesis.colour_channel = core::ColourChannel::None;
   thesis.per_angle_features = false;
   thesis.glcm.distances = {1};
+  thesis.segmentation.split_at_edges = false;
   thesis.combine_windows = core::PosteriorCombination::MeanProbability;
   evaluate(
       "3d, single centre window of the default side, raw grey, angle-averaged, d = 1 "
@@ -421,11 +494,12 @@ int main(int argc, char** argv) {
       (renders.find("flat") == std::string::npos && renders.find("3d") == std::string::npos)) {
     std::fprintf(stderr,
                  "usage: bench-diagnosis [plants_per_class>=2] [leaves>=1] [days>=1] [seed] "
-                 "[renders: flat,3d]\n");
+                 "[renders: flat,3d,3d-quick]\n");
     return 2;
   }
   benchGlcm();
   if (renders.find("flat") != std::string::npos) benchFlat(plants, leaves, days, seed);
-  if (renders.find("3d") != std::string::npos) return bench3d(plants, leaves, days, seed);
+  if (renders.find("3d") != std::string::npos)
+    return bench3d(plants, leaves, days, seed, renders.find("quick") != std::string::npos);
   return 0;
 }

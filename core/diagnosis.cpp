@@ -57,6 +57,10 @@ std::vector<std::string> diagnosisFeatureNames(const DiagnosisParams& params) {
     names.push_back(std::string(colourChannelName(c)) + ":mean");
     names.push_back(std::string(colourChannelName(c)) + ":std");
   }
+  if (params.leaf_colour_anomaly) {
+    const auto leaf = leafColourAnomalyNames(c);
+    names.insert(names.end(), leaf.begin(), leaf.end());
+  }
   return names;
 }
 
@@ -65,8 +69,23 @@ Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams&
   if (!seg) return seg.error();
   const ColourChannel channel = params.colour_channel;
   const std::vector<float> colour = computeColourChannel(rgb, channel);
-  auto windows = extractTextureWindows(rgb, *seg, params.windows,
-                                       channel == ColourChannel::None ? nullptr : &colour);
+  const std::vector<float>* chan = channel == ColourChannel::None ? nullptr : &colour;
+  auto windows = extractTextureWindows(rgb, *seg, params.windows, chan);
+  if (!windows && windows.error().code == ErrorCode::NotFound &&
+      params.segmentation.split_at_edges) {
+    // The target leaf alone is too narrow for a window: the uncut mask, as without the split
+    // (its windows may then lie on the neighbouring leaf, of the same plant).
+    LeafSegmentationParams uncut = params.segmentation;
+    uncut.split_at_edges = false;
+    auto whole = segmentLeafImage(rgb, uncut);
+    if (whole) {
+      auto more = extractTextureWindows(rgb, *whole, params.windows, chan);
+      if (more) {
+        seg = std::move(whole);
+        windows = std::move(more);
+      }
+    }
+  }
   if (!windows) return windows.error();
   GlcmParams glcm = params.glcm;
   glcm.symmetric = true;
@@ -74,6 +93,12 @@ Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams&
   LeafTexture out;
   out.segmentation = std::move(seg.value());
   out.feature_names = diagnosisFeatureNames(params);
+  std::vector<double> leaf_features;
+  if (params.leaf_colour_anomaly && channel != ColourChannel::None) {
+    auto f = leafColourAnomalyFeatures(colour, out.segmentation.mask, channel);
+    if (!f) return f.error();
+    leaf_features = std::move(f.value());
+  }
   for (auto& w : windows.value()) {
     if (params.normalise_brightness) {
       double sum = 0;
@@ -100,6 +125,7 @@ Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams&
         values->push_back(mean);
         values->push_back(sd);
       }
+      values->insert(values->end(), leaf_features.begin(), leaf_features.end());
     }
     out.features.push_back(std::move(values.value()));
     out.windows.push_back(std::move(w));

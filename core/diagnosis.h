@@ -8,6 +8,7 @@
 #include "core/gaussian_naive_bayes.h"
 #include "core/glcm.h"
 #include "core/image8.h"
+#include "core/leaf_colour_anomaly.h"
 #include "core/leaf_colour_channel.h"
 #include "core/leaf_image_segmentation.h"
 #include "core/result.h"
@@ -34,7 +35,17 @@ enum class PosteriorCombination {
 /// Everything between a colour image and a feature vector. Stored in the model file, since
 /// a model is only valid with the extraction it was trained with.
 struct DiagnosisParams {
-  LeafSegmentationParams segmentation;
+  /// With split_at_edges on: the 3D-rendered station images mostly show the target leaf
+  /// merged in one green region with a blurred leaf behind or beside it. On bench-diagnosis's
+  /// 3d renders (48 + 48 plants, 2 top leaves, 3 days, the odd plants held out), with the
+  /// whole-leaf features and per-angle windows, the split raised the accuracy per image from
+  /// 89.2 to 91.7 % (seed 1) and 87.8 to 89.9 % (seed 2), per plant from 91.7 to 95.8 % and
+  /// 89.6 to 89.6 %. Model files without the key read with it off.
+  LeafSegmentationParams segmentation = [] {
+    LeafSegmentationParams s;
+    s.split_at_edges = true;
+    return s;
+  }();
   TextureWindowParams windows;
   /// Levels, distances, angles; always symmetric and normalised. Distances 1 and 3 px (0.2
   /// and 0.6 mm at the sim's scale): 3 reaches across a streak's edge; bench-diagnosis had
@@ -51,8 +62,13 @@ struct DiagnosisParams {
   bool normalise_brightness = true;
   /// Features of each direction separately instead of their mean (textureDescriptor's
   /// per_angle): windows are aligned with the leaf, so "across the veins" is one fixed angle.
-  /// On in bench-diagnosis's best setting; the thesis averaged over directions (false).
-  bool per_angle_features = true;
+  /// It was on while windows were the only features. With the whole-leaf features it is off,
+  /// as in the thesis: 4 times fewer, strongly correlated window columns (54 against 210),
+  /// which naive Bayes otherwise counts as that many independent votes against the 8
+  /// whole-leaf ones. bench-diagnosis 3d, with the whole-leaf features and the edge split:
+  /// per plant 97.9 against 95.8 % (seed 1) and 95.8 against 89.6 % (seed 2), per image 95.8
+  /// against 91.7 % and 93.4 against 89.9 %.
+  bool per_angle_features = false;
   /// A colour channel whose GLCM features (same levels, distances, angles, per_angle_features)
   /// follow the grey ones, named "<channel>:<grey name>", e.g. "greenness:contrast_d1_a0".
   /// The window's channel values become grey levels by colourWindowToGrey with
@@ -68,10 +84,19 @@ struct DiagnosisParams {
   ColourChannel colour_channel = ColourChannel::Hue;
   /// With a colour channel, also its mean and standard deviation over the window's leaf
   /// pixels in channel units ("<channel>:mean", "<channel>:std"): how pale the window is
-  /// overall, which the median-centred GLCM does not see. Two columns next to 208 GLCM ones:
-  /// in bench-diagnosis they changed no call (nor did they help alone with grey); kept on as
+  /// overall, which the median-centred GLCM does not see. Two columns next to the GLCM ones (208
+  /// then): in bench-diagnosis they changed no call (nor did they help alone with grey); kept on as
   /// they cost nothing and carry the absolute colour a real camera's leaves may differ in.
   bool colour_statistics = true;
+  /// With a colour channel, also leafColourAnomalyFeatures of the whole segmented leaf on
+  /// that channel, the same values appended to every window of the leaf (so a leaf's
+  /// combined posterior, the windows' mean log, counts them once). Mild mosaic's sparse dashes
+  /// mostly miss the windows but not the whole leaf. On bench-diagnosis's 3d renders they
+  /// alone raised the per-plant accuracy from 87.5 to 91.7 % (seed 1) and 85.4 to 89.6 %
+  /// (seed 2); with the edge split and angle-averaged windows, to 97.9 and 95.8 % (mild plants,
+  /// severity < 0.25: 40 to 80 %, 0 to 60 %), and on seeds 3 and 4, not used for any choice,
+  /// from 83.3 to 97.9 % each (mild 0 to 80 %). Off: windows only (model files without the key).
+  bool leaf_colour_anomaly = true;
   PosteriorCombination combine_windows = PosteriorCombination::MeanLogProbability;
 };
 
@@ -89,7 +114,9 @@ struct LeafTexture {
 
 /// Segments the leaf, cuts the windows and computes their Haralick descriptors (grey levels
 /// quantised uniformly, pairs counted inside the leaf mask only), on the grey image and, with
-/// params.colour_channel, on that channel. Fails as segmentLeafImage and
+/// params.colour_channel, on that channel, then the whole-leaf columns
+/// (params.leaf_colour_anomaly). When the leaf cut by segmentation.split_at_edges is too
+/// narrow for any window, the uncut mask is used instead. Fails as segmentLeafImage and
 /// extractTextureWindows do.
 Result<LeafTexture> extractLeafTexture(const Image8& rgb, const DiagnosisParams& params = {});
 

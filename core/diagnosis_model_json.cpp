@@ -59,6 +59,7 @@ std::string diagnosisModelToJson(const DiagnosisModel& m) {
   t["per_angle_features"] = p.per_angle_features;
   t["colour_channel"] = colourChannelName(p.colour_channel);
   t["colour_statistics"] = p.colour_statistics;
+  t["leaf_colour_anomaly"] = p.leaf_colour_anomaly;
   t["segmentation"] = {{"method", methodName(p.segmentation.method)},
                        {"min_exg", p.segmentation.min_exg},
                        {"max_exg", p.segmentation.max_exg},
@@ -68,7 +69,11 @@ std::string diagnosisModelToJson(const DiagnosisModel& m) {
                        {"open_px", p.segmentation.open_px},
                        {"close_px", p.segmentation.close_px},
                        {"fill_holes", p.segmentation.fill_holes},
-                       {"min_area_fraction", p.segmentation.min_area_fraction}};
+                       {"min_area_fraction", p.segmentation.min_area_fraction},
+                       {"split_at_edges", p.segmentation.split_at_edges},
+                       {"edge_low", p.segmentation.edge_low},
+                       {"edge_high", p.segmentation.edge_high},
+                       {"edge_width_px", p.segmentation.edge_width_px}};
   j["texture"] = t;
   return j.dump(2) + "\n";
 }
@@ -134,6 +139,9 @@ Result<DiagnosisModel> diagnosisModelFromJson(const std::string& text, const std
     }
     p.colour_channel = *parsed;
     p.colour_statistics = t.value("colour_statistics", false);
+    // Added later, like colour_channel: a file without them reads as before they existed
+    // (no whole-leaf features, the uncut leaf mask).
+    p.leaf_colour_anomaly = t.value("leaf_colour_anomaly", false);
     const auto& s = t.at("segmentation");
     p.segmentation.method = s.at("method").get<std::string>() == "hsv"
                                 ? LeafSegmentationMethod::HsvThreshold
@@ -152,6 +160,10 @@ Result<DiagnosisModel> diagnosisModelFromJson(const std::string& text, const std
     p.segmentation.close_px = s.at("close_px").get<int>();
     p.segmentation.fill_holes = s.at("fill_holes").get<bool>();
     p.segmentation.min_area_fraction = s.at("min_area_fraction").get<double>();
+    p.segmentation.split_at_edges = s.value("split_at_edges", false);
+    p.segmentation.edge_low = s.value("edge_low", p.segmentation.edge_low);
+    p.segmentation.edge_high = s.value("edge_high", p.segmentation.edge_high);
+    p.segmentation.edge_width_px = s.value("edge_width_px", p.segmentation.edge_width_px);
   } catch (const nlohmann::json::exception& e) {
     return bad(origin, std::string("missing or mistyped field (") + e.what() + ")");
   }
@@ -180,7 +192,7 @@ Result<DiagnosisModel> diagnosisModelFromJson(const std::string& text, const std
   if (diagnosisFeatureNames(m.params) != c.feature_names) {
     return bad(origin,
                "feature_names do not match the texture settings (distances, angles, "
-               "per_angle_features, colour_channel, colour_statistics)");
+               "per_angle_features, colour_channel, colour_statistics, leaf_colour_anomaly)");
   }
   return m;
 }

@@ -13,8 +13,10 @@ namespace phenoarm::core {
 /// ("phenoarm-leaf-diagnosis"), "classes", "positive_class", "feature_names", the classifier
 /// ("prior", "class_count", "mean", "variance", "epsilon": [class][feature]) and the
 /// extraction settings ("texture": levels, distances, angles_rad, window layout/side/count,
-/// colour_channel and colour_statistics, segmentation method and thresholds). A file without
-/// "colour_channel" (written before it existed) reads as grey-only.
+/// colour_channel, colour_statistics and leaf_colour_anomaly, segmentation method, thresholds
+/// and split_at_edges with its edge thresholds). A file without "colour_channel" (written
+/// before it existed) reads as grey-only; one without "leaf_colour_anomaly" or
+/// "split_at_edges" reads without whole-leaf features or without the edge cut.
 std::string diagnosisModelToJson(const DiagnosisModel& model);
 
 /// Parses a model file's text; `origin` names it in messages. Fails with Unsupported for a

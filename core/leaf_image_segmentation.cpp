@@ -78,6 +78,32 @@ int componentNearestCentre(const cv::Mat& labels, const cv::Mat& stats, int n, l
   return best;
 }
 
+// The part of `leaf` (0/255) that splitAtEdges keeps: see LeafSegmentationParams::
+// split_at_edges.
+cv::Mat splitAtEdges(const cv::Mat& rgb, const cv::Mat& leaf, const LeafSegmentationParams& params,
+                     long min_area) {
+  cv::Mat grey, edges;
+  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
+  cv::GaussianBlur(grey, grey, cv::Size(0, 0), 1.5);
+  cv::Canny(grey, edges, params.edge_low, params.edge_high, 3, true);
+  const int w = std::max(1, params.edge_width_px | 1);
+  if (w > 1) cv::dilate(edges, edges, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(w, w)));
+  cv::Mat cut = leaf.clone();
+  cut.setTo(0, edges);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(cut, labels, stats, centroids, 4, CV_32S);
+  const int best = componentNearestCentre(labels, stats, n, min_area);
+  if (best == 0) return leaf;
+  cv::Mat part = labels == best;
+  // Grow back over the removed edge band, inside the uncut leaf only.
+  const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  for (int i = 0; i < w; ++i) {
+    cv::dilate(part, part, k3);
+    part &= leaf;
+  }
+  return part;
+}
+
 }  // namespace
 
 Result<LeafImageSegmentation> segmentLeafImage(const Image8& image,
@@ -117,6 +143,7 @@ Result<LeafImageSegmentation> segmentLeafImage(const Image8& image,
                          " % of the image): aim the camera at a leaf or check the lighting.");
   }
   cv::Mat leaf = (labels == best);
+  if (params.split_at_edges) leaf = splitAtEdges(rgb, leaf, params, min_area);
   if (params.fill_holes) {
     // Background reachable from the border stays background; everything else is leaf.
     cv::Mat padded;

@@ -38,6 +38,16 @@ struct LeafSegmentationParams {
   /// aimed at the leaf centre along its normal, so the centre pixel shows the target leaf; the
   /// largest green region is often an out-of-focus leaf nearer the lens or beside it.
   bool prefer_centre = true;
+  /// Cut the leaf mask along sharp grey-level edges (Canny on the grey image smoothed by
+  /// 1.5 px, hysteresis edge_low / edge_high on the Sobel magnitude, edges widened to
+  /// edge_width_px) before choosing the component, then grow the chosen part back by the cut's
+  /// width inside the mask. Separates the in-focus target leaf from the leaves that overlap
+  /// it in the image (a blurred leaf behind or beside it is one green region with it), which
+  /// would otherwise tilt the leaf axis and put windows and whole-leaf features on them. A
+  /// chosen part below min_area_fraction keeps the uncut component. Off: the thesis's mask.
+  bool split_at_edges = false;
+  double edge_low = 25, edge_high = 60;
+  int edge_width_px = 5;
 };
 
 /// The leaf in one colour image: its mask and principal axis.

@@ -31,6 +31,7 @@ constexpr const char* kUsage =
     "                          [--threshold OD] --out MODEL.json [OPTIONS]\n"
     "  options: [--windows centre|along] [--window-px N] [--window-count N] [--grey-levels G]\n"
     "           [--distances D1,D2,...] [--channel none|greenness|hue|lab_a|lab_b|saturation]\n"
+    "           [--leaf-features anomaly|none] [--split-leaves on|off] [--angles each|mean]\n"
     "           [--folds K]\n"
     "  Trains the leaf diagnosis (Gaussian naive Bayes on Haralick texture features) from DIR,\n"
     "  which holds healthy/ and infected/ with leaf images (PNG, JPEG, TIFF), e.g. written by\n"
@@ -55,6 +56,13 @@ constexpr const char* kUsage =
     "                  g/(r+g+b), HSV hue or saturation, CIELAB a* or b*), where the mosaic's\n"
     "                  chlorotic streaks show better than in grey (default hue, the best\n"
     "                  on simulated leaves); none: grey only (the thesis)\n"
+    "  --leaf-features anomaly: also features of the whole leaf on the colour channel (the\n"
+    "                  share of pixels paler than the leaf about them, its upper percentiles),\n"
+    "                  which catch sparse mild streaks that windows miss (default); none: off\n"
+    "  --split-leaves  on: cut the leaf mask along sharp edges, so that a blurred leaf behind\n"
+    "                  or beside the target leaf is left out (default); off: the plain mask\n"
+    "  --angles        each: GLCM features per direction; mean: averaged over directions\n"
+    "                  (default: fewer, less correlated columns)\n"
     "  --folds K       cross-validation folds (default 5). Images named PLANTID_*.png, and the\n"
     "                  sessions of one plant, are kept in one fold per plant, so the accuracy is\n"
     "                  that on unseen plants.\n"
@@ -115,6 +123,36 @@ core::Status readTextureOptions(const Args& args, core::DiagnosisParams& params)
           "--channel must be none, greenness, hue, lab_a, lab_b or saturation, not '" + *c + "'");
     }
     params.colour_channel = *channel;
+  }
+  if (auto f = args.value("leaf-features")) {
+    if (*f != "anomaly" && *f != "none") {
+      return core::makeError(core::ErrorCode::InvalidInput,
+                             "--leaf-features must be 'anomaly' or 'none', not '" + *f + "'");
+    }
+    params.leaf_colour_anomaly = *f == "anomaly";
+  }
+  if (auto sl = args.value("split-leaves")) {
+    if (*sl != "on" && *sl != "off") {
+      return core::makeError(core::ErrorCode::InvalidInput,
+                             "--split-leaves must be 'on' or 'off', not '" + *sl + "'");
+    }
+    params.segmentation.split_at_edges = *sl == "on";
+  }
+  if (auto a = args.value("angles")) {
+    if (*a != "each" && *a != "mean") {
+      return core::makeError(core::ErrorCode::InvalidInput,
+                             "--angles must be 'each' or 'mean', not '" + *a + "'");
+    }
+    params.per_angle_features = *a == "each";
+  }
+  if (params.colour_channel == core::ColourChannel::None) {
+    // Whole-leaf features are of the colour channel: grey only has none.
+    if (args.value("leaf-features") == std::optional<std::string>("anomaly")) {
+      return core::makeError(core::ErrorCode::InvalidInput,
+                             "--leaf-features anomaly needs a colour channel: give --channel "
+                             "(e.g. hue) or --leaf-features none");
+    }
+    params.leaf_colour_anomaly = false;
   }
   if (auto d = args.value("distances")) {
     auto distances = parseDistances(*d);
@@ -217,7 +255,8 @@ int runTrainCommand(int argc, char** argv) {
   auto args =
       parseCommandArgs(argc, argv, "train", kUsage,
                        {"images", "sessions", "labels", "threshold", "out", "windows", "window-px",
-                        "window-count", "grey-levels", "distances", "channel", "folds"},
+                        "window-count", "grey-levels", "distances", "channel", "leaf-features",
+                        "split-leaves", "angles", "folds"},
                        {}, exit_code);
   if (!args) return exit_code;
   auto fail = [](const std::string& message) {

@@ -105,5 +105,14 @@ expect 2 "has no infected/" "$cli" train --images "$tmp/onlyhealthy" --out "$tmp
 expect 2 "is not a folder" "$cli" train --images "$tmp/nowhere" --out "$tmp/m2.json"
 expect 2 "--grey-levels" "$cli" train --images "$tmp/train" --out "$tmp/m2.json" --grey-levels 1
 expect 2 "--windows" "$cli" train --images "$tmp/train" --out "$tmp/m2.json" --windows diagonal
+expect 2 "--leaf-features" "$cli" train --images "$tmp/train" --out "$tmp/m2.json" --leaf-features all
+expect 2 "--split-leaves" "$cli" train --images "$tmp/train" --out "$tmp/m2.json" --split-leaves maybe
+expect 2 "--angles" "$cli" train --images "$tmp/train" --out "$tmp/m2.json" --angles some
+expect 2 "needs a colour channel" "$cli" train --images "$tmp/train" --out "$tmp/m2.json" --channel none --leaf-features anomaly
 [ ! -e "$tmp/m2.json" ] || fail "a refused training wrote a model"
+# The whole-leaf colour features are in the default model's columns and out with none.
+grep -q '"leaf_hue:frac_pale_10"' "$tmp/model.json" || fail "the default model lacks the whole-leaf features"
+"$cli" train --images "$tmp/train" --out "$tmp/m3.json" --folds 3 --leaf-features none > /dev/null ||
+  fail "train --leaf-features none failed"
+! grep -q '"leaf_hue:' "$tmp/m3.json" || fail "--leaf-features none still wrote whole-leaf columns"
 echo "diagnosis CLI: OK"

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/haralick_features.h"
 #include "core/image_io.h"
 #include "devices/dslr/sim_leaf_renderer.h"
 #include "tests/support/temp_dir.h"
@@ -93,6 +94,7 @@ TEST(Diagnosis, ColourChannelAppendsItsColumnsToTheGreyOnes) {
   grey.colour_channel = phenoarm::core::ColourChannel::None;
   phenoarm::core::DiagnosisParams colour = grey;
   colour.colour_channel = phenoarm::core::ColourChannel::Greenness;
+  colour.leaf_colour_anomaly = false;
   auto g = phenoarm::core::extractLeafTexture(rgb, grey);
   auto c = phenoarm::core::extractLeafTexture(rgb, colour);
   ASSERT_TRUE(g.ok()) << g.error().message;
@@ -110,4 +112,43 @@ TEST(Diagnosis, ColourChannelAppendsItsColumnsToTheGreyOnes) {
     EXPECT_GT(mean, 1.0 / 3.0);
     EXPECT_LT(mean, 1.0);
   }
+}
+
+// The whole-leaf columns follow the window ones, with the same values on every window of the
+// leaf (so a leaf's combined posterior counts them once), and are those of
+// leafColourAnomalyFeatures on the segmented leaf.
+TEST(Diagnosis, LeafColourAnomalyColumnsAreTheLeafsOnEveryWindow) {
+  namespace dev = phenoarm::devices;
+  dev::SimLeafAppearance a;
+  a.seed = 78;
+  a.infected = true;
+  a.severity = 0.3;
+  const auto rgb = dev::renderSimLeaf(dev::SimDslrCamera{}, a);
+  phenoarm::core::DiagnosisParams without;
+  without.colour_channel = phenoarm::core::ColourChannel::Hue;
+  without.leaf_colour_anomaly = false;
+  phenoarm::core::DiagnosisParams with = without;
+  with.leaf_colour_anomaly = true;
+  auto w0 = phenoarm::core::extractLeafTexture(rgb, without);
+  auto w1 = phenoarm::core::extractLeafTexture(rgb, with);
+  ASSERT_TRUE(w0.ok() && w1.ok());
+  const auto leaf_names = phenoarm::core::leafColourAnomalyNames(with.colour_channel);
+  ASSERT_EQ(w1->feature_names.size(), w0->feature_names.size() + leaf_names.size());
+  EXPECT_EQ(w1->feature_names.back(), leaf_names.back());
+  auto leaf = phenoarm::core::leafColourAnomalyFeatures(
+      phenoarm::core::computeColourChannel(rgb, with.colour_channel), w1->segmentation.mask,
+      with.colour_channel);
+  ASSERT_TRUE(leaf.ok()) << leaf.error().message;
+  ASSERT_GE(w1->features.size(), 2u);
+  const std::size_t first = w0->feature_names.size();
+  for (const auto& f : w1->features) {
+    for (std::size_t k = 0; k < leaf_names.size(); ++k) EXPECT_EQ(f[first + k], (*leaf)[k]);
+  }
+  // Grey only has no colour channel, hence no whole-leaf columns.
+  phenoarm::core::DiagnosisParams grey = with;
+  grey.colour_channel = phenoarm::core::ColourChannel::None;
+  EXPECT_EQ(phenoarm::core::diagnosisFeatureNames(grey).size(),
+            phenoarm::core::textureDescriptorNames(grey.glcm.distances, grey.glcm.angles_rad.size(),
+                                                   grey.per_angle_features)
+                .size());
 }

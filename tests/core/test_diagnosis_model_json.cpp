@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/diagnosis_model_json.h"
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "core/haralick_features.h"
+#include "devices/dslr/sim_leaf_renderer.h"
 #include "tests/support/temp_dir.h"
 
 using phenoarm::core::DiagnosisModel;
@@ -19,6 +22,7 @@ DiagnosisModel smallModel() {
   m.params.glcm.distances = {1};
   m.params.per_angle_features = false;
   m.params.colour_channel = phenoarm::core::ColourChannel::None;
+  m.params.leaf_colour_anomaly = false;
   auto& c = m.classifier;
   c.classes = {"healthy", "infected"};
   for (const auto& n : phenoarm::core::haralickFeatureNames()) c.feature_names.push_back(n + "_d1");
@@ -153,4 +157,84 @@ TEST(DiagnosisModelJson, FilesWithoutTheColourChannelReadAsGreyOnly) {
   j = nlohmann::json::parse(diagnosisModelToJson(m));
   j["texture"].erase("colour_channel");
   EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
+}
+
+namespace {
+
+// smallModel with `params`' feature columns (means and variances made up).
+DiagnosisModel modelFor(const phenoarm::core::DiagnosisParams& params) {
+  DiagnosisModel m = smallModel();
+  m.params = params;
+  m.classifier.feature_names = phenoarm::core::diagnosisFeatureNames(params);
+  const std::size_t nf = m.classifier.feature_names.size();
+  m.classifier.mean = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 2.0)};
+  m.classifier.variance = {std::vector<double>(nf, 1.0), std::vector<double>(nf, 3.0)};
+  return m;
+}
+
+}  // namespace
+
+TEST(DiagnosisModelJson, LeafFeaturesAndEdgeSplitRoundTrip) {
+  phenoarm::core::DiagnosisParams p;
+  p.colour_channel = phenoarm::core::ColourChannel::Hue;
+  p.leaf_colour_anomaly = true;
+  p.segmentation.split_at_edges = true;
+  p.segmentation.edge_high = 75;
+  const DiagnosisModel m = modelFor(p);
+  // The whole-leaf columns come last, after the hue's mean and std.
+  ASSERT_EQ(m.classifier.feature_names.back(), "leaf_hue:p99");
+  const std::string text = diagnosisModelToJson(m);
+  auto back = diagnosisModelFromJson(text, "m");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_TRUE(back->params.leaf_colour_anomaly);
+  EXPECT_TRUE(back->params.segmentation.split_at_edges);
+  EXPECT_EQ(back->params.segmentation.edge_high, 75);
+  EXPECT_EQ(back->classifier.feature_names, m.classifier.feature_names);
+  // A model with whole-leaf columns whose key was lost is rejected, not misread.
+  auto j = nlohmann::json::parse(text);
+  j["texture"].erase("leaf_colour_anomaly");
+  EXPECT_FALSE(diagnosisModelFromJson(j.dump(), "m").ok());
+}
+
+// A file written before the whole-leaf features and the edge split existed (the hue model of
+// that time: per-angle GLCM of grey and hue, hue mean and std) has neither key and reads as it
+// was trained: no whole-leaf columns, the uncut mask.
+TEST(DiagnosisModelJson, FilesWithoutLeafFeaturesReadAsBefore) {
+  phenoarm::core::DiagnosisParams p;
+  p.colour_channel = phenoarm::core::ColourChannel::Hue;
+  p.colour_statistics = true;
+  p.per_angle_features = true;
+  p.leaf_colour_anomaly = false;
+  auto j = nlohmann::json::parse(diagnosisModelToJson(modelFor(p)));
+  j["texture"].erase("leaf_colour_anomaly");
+  for (const char* k : {"split_at_edges", "edge_low", "edge_high", "edge_width_px"})
+    j["texture"]["segmentation"].erase(k);
+  auto old = diagnosisModelFromJson(j.dump(), "old.json");
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_FALSE(old->params.leaf_colour_anomaly);
+  EXPECT_FALSE(old->params.segmentation.split_at_edges);
+  EXPECT_TRUE(old->params.per_angle_features);
+  // 2 distances x 4 angles x 13 features, for grey and for hue, then the hue's mean and std.
+  EXPECT_EQ(old->classifier.feature_names.size(), 2u * 4 * 13 * 2 + 2);
+}
+
+// The built-in model as it was shipped before the whole-leaf features (a copy of
+// resources/diagnosis/sim_leaf_model.json of commit b26a9f7): it still loads, as the hue model
+// it was, and diagnoses an image with the settings it was trained with.
+TEST(DiagnosisModelJson, TheFormerBuiltInModelStillLoads) {
+  const auto file = std::filesystem::path(__FILE__).parent_path() / "fixtures" /
+                    "diagnosis_model_hue_2026-12.json";
+  auto old = phenoarm::core::loadDiagnosisModel(file);
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_EQ(old->params.colour_channel, phenoarm::core::ColourChannel::Hue);
+  EXPECT_FALSE(old->params.leaf_colour_anomaly);
+  EXPECT_FALSE(old->params.segmentation.split_at_edges);
+  EXPECT_TRUE(old->params.per_angle_features);
+  EXPECT_EQ(old->classifier.feature_names, phenoarm::core::diagnosisFeatureNames(old->params));
+  phenoarm::devices::SimLeafAppearance a;
+  a.seed = 5;
+  auto d = phenoarm::core::diagnoseLeaf(
+      *old, phenoarm::devices::renderSimLeaf(phenoarm::devices::SimDslrCamera{}, a));
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_NEAR(d->posterior[0] + d->posterior[1], 1.0, 1e-9);
 }
