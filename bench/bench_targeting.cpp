@@ -536,7 +536,7 @@ int main(int argc, char** argv) {
   printBreakdown(leaves, false);
   std::printf("after (leaf target frame centre):\n");
   printBreakdown(leaves, true);
-  std::printf("the whorl leaf (imaging's usual top choice; rolled, so only along its midrib):\n");
+  std::printf("the whorl leaf (imaged when no collared leaf is reachable; rolled, so only along its midrib):\n");
   printSignedRow("whorl centre, before (skeleton midpoint)", whorl_midpoint_mm);
   printSignedRow("whorl centre, leaf target frame (not corrected)", whorl_frame_mm);
 
@@ -556,7 +556,7 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   std::printf(
-      "  (the top 2 include the whorl leaf, which the pipeline finds on most plants; the second "
-      "layout moves each plant's pipeline result with the pot)\n");
+      "  (the top 2 collared leaves: imaging takes the whorl leaf last; the second layout moves each "
+      "plant's pipeline result with the pot)\n");
   return 0;
 }

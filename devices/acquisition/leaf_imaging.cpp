@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstdio>
 #include <functional>
+#include <utility>
 
 #include "core/file_io.h"
 #include "core/image_io.h"
@@ -135,9 +136,13 @@ core::Result<core::Pose> leafImagingMounting(const core::SessionManifest& manife
 
 std::vector<LeafChoice> chooseLeavesToImage(const core::PlantTraits& traits, int count,
                                             const Eigen::Vector3d& viewpoint_base) {
+  // Collared leaves top first, then the whorl: rolled and seen narrow, its image often holds
+  // too little blade for a texture window, so it is imaged only when no other leaf can be.
+  std::vector<std::pair<bool, int>> order;  // (collared, index), largest first
+  for (const core::LeafTraits& l : traits.leaves) order.emplace_back(!l.whorl, l.index);
+  std::stable_sort(order.begin(), order.end(), std::greater<>());
   std::vector<int> indices;
-  for (const core::LeafTraits& l : traits.leaves) indices.push_back(l.index);
-  std::stable_sort(indices.begin(), indices.end(), std::greater<int>());
+  for (const auto& [collared, index] : order) indices.push_back(index);
   std::vector<LeafChoice> out;
   int chosen = 0;
   for (const int index : indices) {

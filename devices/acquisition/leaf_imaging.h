@@ -115,8 +115,9 @@ struct LeafChoice {
 };
 
 /// The `count` highest leaves (by index, leaves are numbered bottom to top) that have a centre
-/// frame (leafTargetFrame, normals towards viewpoint_base), top first; leaves above the lowest
-/// one chosen that have no frame are listed too, with the reason (no normal, short skeleton).
+/// frame (leafTargetFrame, normals towards viewpoint_base), top first, the whorl leaf after
+/// all collared ones; leaves passed over before the last one chosen are listed too, with the
+/// reason (no normal, short skeleton).
 std::vector<LeafChoice> chooseLeavesToImage(const core::PlantTraits& traits, int count,
                                             const Eigen::Vector3d& viewpoint_base);
 

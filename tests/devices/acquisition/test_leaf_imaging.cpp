@@ -338,6 +338,27 @@ TEST(LeafImaging, ChoosesTheTopLeavesWithAFrameAndSaysWhyOthersArePassedOver) {
   EXPECT_TRUE(c[2].frame);
 }
 
+TEST(LeafImaging, TheWhorlLeafIsImagedOnlyAfterTheCollaredLeaves) {
+  core::PlantTraits t;
+  for (int k = 1; k <= 4; ++k) {
+    core::LeafTraits l;
+    l.index = k;
+    l.whorl = k == 4;
+    for (int i = 0; i <= 4; ++i)
+      l.skeleton_base.push_back(Eigen::Vector3d(0.7 + 0.02 * i, 0.01 * k, 0.05 * k + 0.01 * (i % 2)));
+    l.center_normal_base = Eigen::Vector3d::UnitZ();
+    t.leaves.push_back(l);
+  }
+  const auto two = chooseLeavesToImage(t, 2, Eigen::Vector3d(0, 0, 0.6));
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].leaf_index, 3);
+  EXPECT_EQ(two[1].leaf_index, 2);
+  const auto all = chooseLeavesToImage(t, 4, Eigen::Vector3d(0, 0, 0.6));
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[2].leaf_index, 1);
+  EXPECT_EQ(all[3].leaf_index, 4) << "the whorl last";
+}
+
 TEST(LeafImaging, SafetyKeepsTheStemOutAndLetsTheCameraDownToTheSoil) {
   const StationConfig station = simulatedStationConfig();
   core::PlantTraits t;
