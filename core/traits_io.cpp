@@ -29,7 +29,7 @@ std::optional<double> readScaled(JsonReader& in, const json& obj, const std::str
 ordered_json leafToJson(const LeafTraits& leaf) {
   ordered_json skeleton = ordered_json::array();
   for (const Eigen::Vector3d& p : leaf.skeleton_base) skeleton.push_back(vector3ToJson(p));
-  return ordered_json{
+  ordered_json j{
       {"index", leaf.index},
       {"length_mm", scaled(leaf.length_m, kMmPerM)},
       {"width_mm", scaled(leaf.width_m, kMmPerM)},
@@ -44,6 +44,10 @@ ordered_json leafToJson(const LeafTraits& leaf) {
        leaf.center_normal_base ? vector3ToJson(*leaf.center_normal_base) : ordered_json(nullptr)},
       {"skeleton_base", skeleton},
   };
+  // An extra key, on the whorl leaf only (readers ignore keys they do not know): leaf imaging
+  // takes the rolled whorl last and the GUI marks it, also for a session read back.
+  if (leaf.whorl) j["whorl"] = true;
+  return j;
 }
 
 LeafTraits leafFromJson(JsonReader& in, const json& j, const std::string& p) {
@@ -62,6 +66,7 @@ LeafTraits leafFromJson(JsonReader& in, const json& j, const std::string& p) {
   if (in.member(j, p, "center_normal_base") != nullptr) {
     leaf.center_normal_base = in.vector3(j, p, "center_normal_base");
   }
+  leaf.whorl = in.boolean(j, p, "whorl").value_or(false);
   const json& skeleton = in.array(j, p, "skeleton_base");
   for (std::size_t i = 0; i < skeleton.size(); ++i) {
     leaf.skeleton_base.push_back(in.toVector3(skeleton[i], JsonReader::at(p + ".skeleton_base", i)));

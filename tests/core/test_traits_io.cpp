@@ -38,6 +38,7 @@ TraitsDocument sampleDocument() {
   doc.traits.leaves.push_back(leaf);
   LeafTraits unmeasured;  // a leaf seen too little to measure: every trait null
   unmeasured.index = 2;
+  unmeasured.whorl = true;
   doc.traits.leaves.push_back(unmeasured);
   doc.traits.warnings = {"stem diameter: too few stem points"};
   doc.points_raw = 76032;
@@ -62,6 +63,8 @@ TEST(TraitsIo, RoundTripKeepsValuesAndNulls) {
   EXPECT_EQ(back->traits.leaves[0].skeleton_base.size(), 3u);
   EXPECT_FALSE(back->traits.leaves[1].length_m.has_value());
   EXPECT_FALSE(back->traits.leaves[1].center_normal_base.has_value());
+  EXPECT_FALSE(back->traits.leaves[0].whorl);
+  EXPECT_TRUE(back->traits.leaves[1].whorl);
   EXPECT_EQ(back->traits.warnings, doc.traits.warnings);
   EXPECT_EQ(back->points_raw, 76032u);
   EXPECT_DOUBLE_EQ(back->timing_ms.at("total"), 7.5);
@@ -78,6 +81,9 @@ TEST(TraitsIo, FileUsesTheSpecUnits) {
   EXPECT_NEAR(j.at("leaves")[0].at("area_mm2").get<double>(), 2900.0, 1e-9);
   EXPECT_NEAR(j.at("leaves")[0].at("inclination_deg").get<double>(), 28.64788975654116, 1e-9);
   EXPECT_TRUE(j.at("leaves")[1].at("length_mm").is_null());
+  // "whorl" is an extra key, written on the whorl leaf only.
+  EXPECT_FALSE(j.at("leaves")[0].contains("whorl"));
+  EXPECT_EQ(j.at("leaves")[1].at("whorl"), true);
   EXPECT_EQ(j.at("diagnosis").at("call"), "not_run");
 }
 
