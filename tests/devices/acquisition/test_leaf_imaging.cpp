@@ -136,8 +136,8 @@ TEST(LeafImaging, TopLeavesImagedFacingTheirCentresAtTheStandOff) {
   const LeafImagingResult r = b.run();
   printOutcomes(r);
   ASSERT_TRUE(r.status.ok()) << r.status.error().message;
-  // The two top leaves of this plant are reachable (with tilts of 20 and 10 deg, printed
-  // below); with fewer the pose checks would have less to check.
+  // Two leaves of this plant are reachable (the top collared leaf and the whorl, taken after
+  // the collared ones; tilts printed below); with fewer the pose checks would have less to check.
   ASSERT_EQ(r.images_recorded, 2);
 
   auto manifest = core::readSessionManifest(session);
@@ -147,8 +147,18 @@ TEST(LeafImaging, TopLeavesImagedFacingTheirCentresAtTheStandOff) {
   EXPECT_EQ(manifest->devices["dslr"]["backend"], "sim");  // the simulator's, kept
   auto traits = core::readTraits(session);
   ASSERT_TRUE(traits.ok());
-  int top = 0;
-  for (const auto& l : traits->traits.leaves) top = std::max(top, l.index);
+  // Imaged in the order of chooseLeavesToImage: collared leaves top first, then the whorl.
+  std::vector<int> order;
+  for (const LeafChoice& c :
+       chooseLeavesToImage(traits->traits, static_cast<int>(traits->traits.leaves.size()), b.options.viewpoint_base))
+    order.push_back(c.leaf_index);
+  std::vector<int> imaged;
+  for (const core::ImageRecord& rec : manifest->images) imaged.push_back(rec.leaf_index.value_or(0));
+  std::vector<int> expected;
+  for (int index : order)
+    if (std::find(imaged.begin(), imaged.end(), index) != imaged.end()) expected.push_back(index);
+  EXPECT_EQ(imaged, expected);
+  EXPECT_TRUE(leafOf(traits->traits, imaged.back()).whorl) << "this plant's second reachable leaf is its whorl";
   LeafFrameOptions fo;
   fo.viewpoint_base = b.options.viewpoint_base;
   for (std::size_t i = 0; i < manifest->images.size(); ++i) {
@@ -156,7 +166,6 @@ TEST(LeafImaging, TopLeavesImagedFacingTheirCentresAtTheStandOff) {
     SCOPED_TRACE(rec.file);
     EXPECT_EQ(rec.purpose, "diagnosis");
     ASSERT_TRUE(rec.leaf_index);
-    EXPECT_EQ(*rec.leaf_index, top - static_cast<int>(i));  // top first
     EXPECT_EQ(rec.file, "images/leaf_0" + std::to_string(i) + ".png");
     EXPECT_EQ(rec.time.size(), 24u);  // 2026-12-14T10:04:02.500Z
     auto img = core::readImage(session / rec.file);
@@ -205,6 +214,9 @@ TEST(LeafImaging, UnreachableLeafIsSkippedWithTheReasonAndTheOthersImaged) {
   const fs::path session = copyOf(processedTemplate(), tmp.path());
   auto doc = core::readTraits(session);
   ASSERT_TRUE(doc.ok());
+  // This test is about skipping, not about the whorl coming last: with the whorl marked as a
+  // collared leaf the leaves are taken by index alone, and the top two are reachable.
+  for (auto& l : doc->traits.leaves) l.whorl = false;
   // The top leaf moved 2 m forward: beyond the working volume (x <= 642 mm).
   core::LeafTraits* top = &doc->traits.leaves.front();
   for (auto& l : doc->traits.leaves)
@@ -287,9 +299,9 @@ TEST(LeafImaging, CancelMidwayKeepsAValidManifestWithTheImagesTakenAndResumes) {
   const LeafImagingResult again = b.run();
   printOutcomes(again);
   ASSERT_TRUE(again.status.ok()) << again.status.error().message;
-  ASSERT_EQ(again.leaves.size(), 2u);
-  EXPECT_EQ(again.leaves[0].state, LeafImageState::AlreadyImaged);
-  EXPECT_EQ(again.leaves[1].state, LeafImageState::Imaged);
+  ASSERT_GE(again.leaves.size(), 2u);  // with the unreachable leaves between the two
+  EXPECT_EQ(again.leaves.front().state, LeafImageState::AlreadyImaged);
+  EXPECT_EQ(again.leaves.back().state, LeafImageState::Imaged);
   manifest = core::readSessionManifest(session);
   ASSERT_TRUE(manifest.ok());
   ASSERT_EQ(manifest->images.size(), 2u);
