@@ -103,9 +103,12 @@ void LeafPanel::setSession(const QString& dir, const core::TraitsDocument* trait
     if (traits) {
       std::vector<const core::LeafTraits*> leaves;
       for (const auto& l : traits->traits.leaves) leaves.push_back(&l);
-      std::sort(leaves.begin(), leaves.end(), [](const auto* a, const auto* b) { return a->index > b->index; });
+      // As leaf imaging takes them: collared leaves top first, the whorl last (rolled, with no
+      // flat centre, its image and probe are the least reliable).
+      std::sort(leaves.begin(), leaves.end(), [](const auto* a, const auto* b) {
+        return a->whorl != b->whorl ? b->whorl : a->index > b->index;
+      });
       for (const core::LeafTraits* l : leaves) {
-        // The rolled whorl leaf has no flat centre: its image and probe are the least reliable.
         const QString note = l->whorl ? tr(" (whorl, rolled)") : l == leaves.front() ? tr(" (top)") : QString();
         leaves_->addItem(tr("Leaf %1%2").arg(l->index).arg(note), l->index);
       }

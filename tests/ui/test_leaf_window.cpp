@@ -82,11 +82,14 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
   ASSERT_TRUE(traits) << traits.error().message;
   const auto& leaves = traits->traits.leaves;
   ASSERT_FALSE(leaves.empty());
-  // The selector lists every leaf, the top one (highest index) first.
+  // The selector lists every leaf as imaging takes them: the top collared one first, the
+  // whorl last.
   ASSERT_EQ(panel.leafSelector()->count(), static_cast<int>(leaves.size()));
-  int top = 0;
-  for (const auto& l : leaves) top = std::max(top, l.index);
+  int top = 0, whorl_index = 0;
+  for (const auto& l : leaves) (l.whorl ? whorl_index : top) = std::max(l.whorl ? whorl_index : top, l.index);
+  ASSERT_GT(whorl_index, top) << "this plant's whorl was found, above its collared leaves";
   EXPECT_EQ(panel.selectedLeaf(), top);
+  EXPECT_EQ(panel.leafSelector()->itemData(panel.leafSelector()->count() - 1).toInt(), whorl_index);
   EXPECT_FALSE(panel.diagnoseButton()->isEnabled()) << "no leaf image yet";
 
   // Acquire, from the top down, until an open (not whorl) leaf has a DSLR pose: its optical
