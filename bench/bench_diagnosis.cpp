@@ -212,6 +212,22 @@ void printTable(const char* title, const std::vector<std::pair<std::string, Summ
   }
 }
 
+/// The thesis's setting with windows of `side_px`: one centre window, raw grey, GLCM averaged
+/// over the angles at distance 1, the uncut leaf mask, no colour or whole-leaf features.
+core::DiagnosisParams thesisParams(int side_px) {
+  core::DiagnosisParams p;
+  p.windows.side_px = side_px;
+  p.windows.layout = core::WindowLayout::Centre;
+  p.normalise_brightness = false;
+  p.colour_channel = core::ColourChannel::None;
+  p.leaf_colour_anomaly = false;
+  p.per_angle_features = false;
+  p.glcm.distances = {1};
+  p.segmentation.split_at_edges = false;
+  p.combine_windows = core::PosteriorCombination::MeanProbability;  // one window: no effect
+  return p;
+}
+
 /// The grey-only features against grey + each colour channel (with its mean and standard
 /// deviation, and for each channel also without them), `base` otherwise; then a table.
 void compareColourChannels(const char* render, const std::vector<Shot>& shots,
@@ -327,15 +343,7 @@ void benchFlat(int plants, int leaves, int days, std::uint64_t seed) {
   std::printf("thesis (single centre window, Gaussian naive Bayes, 3 days averaged): 87.8 %%\n");
 
   // The thesis's setting first, then one change at a time towards phenoarm's defaults.
-  core::DiagnosisParams thesis;
-  thesis.windows.side_px = kFlatWindowPx;
-  thesis.windows.layout = core::WindowLayout::Centre;
-  thesis.normalise_brightness = false;
-  thesis.colour_channel = core::ColourChannel::None;
-  thesis.per_angle_features = false;
-  thesis.glcm.distances = {1};
-  thesis.segmentation.split_at_edges = false;
-  thesis.combine_windows = core::PosteriorCombination::MeanProbability;  // one window: no effect
+  const core::DiagnosisParams thesis = thesisParams(kFlatWindowPx);
   evaluate("single centre window, raw grey, angle-averaged, d = 1 (thesis)", shots, thesis, plants);
   core::DiagnosisParams p = thesis;
   p.normalise_brightness = true;
@@ -467,14 +475,7 @@ int bench3d(int plants, int leaves, int days, std::uint64_t seed, bool quick) {
                       : "");
     evaluate(label, shots, p, plants);
   }
-  core::DiagnosisParams thesis = defaults;
-  thesis.windows.layout = core::WindowLayout::Centre;
-  thesis.normalise_brightness = false;
-  thesis.colour_channel = core::ColourChannel::None;
-  thesis.per_angle_features = false;
-  thesis.glcm.distances = {1};
-  thesis.segmentation.split_at_edges = false;
-  thesis.combine_windows = core::PosteriorCombination::MeanProbability;
+  const core::DiagnosisParams thesis = thesisParams(defaults.windows.side_px);
   evaluate(
       "3d, single centre window of the default side, raw grey, angle-averaged, d = 1 "
       "(thesis)",

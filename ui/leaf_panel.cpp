@@ -14,6 +14,7 @@
 
 #include "core/image_io.h"
 #include "core/session.h"
+#include "devices/acquisition/leaf_imaging.h"
 #include "ui/leaf_image_view.h"
 
 namespace phenoarm::ui {
@@ -101,16 +102,13 @@ void LeafPanel::setSession(const QString& dir, const core::TraitsDocument* trait
     const QSignalBlocker block(leaves_);
     leaves_->clear();
     if (traits) {
-      std::vector<const core::LeafTraits*> leaves;
-      for (const auto& l : traits->traits.leaves) leaves.push_back(&l);
-      // As leaf imaging takes them: collared leaves top first, the whorl last (rolled, with no
-      // flat centre, its image and probe are the least reliable).
-      std::sort(leaves.begin(), leaves.end(), [](const auto* a, const auto* b) {
-        return a->whorl != b->whorl ? b->whorl : a->index > b->index;
-      });
-      for (const core::LeafTraits* l : leaves) {
-        const QString note = l->whorl ? tr(" (whorl, rolled)") : l == leaves.front() ? tr(" (top)") : QString();
-        leaves_->addItem(tr("Leaf %1%2").arg(l->index).arg(note), l->index);
+      // As leaf imaging takes them: the whorl last (rolled, with no flat centre, its image and
+      // probe are the least reliable).
+      const auto& leaves = traits->traits.leaves;
+      for (const int index : devices::leafImagingOrder(traits->traits)) {
+        const auto l = std::find_if(leaves.begin(), leaves.end(), [&](const auto& x) { return x.index == index; });
+        const QString note = l->whorl ? tr(" (whorl, rolled)") : leaves_->count() == 0 ? tr(" (top)") : QString();
+        leaves_->addItem(tr("Leaf %1%2").arg(index).arg(note), index);
       }
     }
   }

@@ -134,18 +134,22 @@ core::Result<core::Pose> leafImagingMounting(const core::SessionManifest& manife
   return manifest.calibration.T_flange_dslr;
 }
 
-std::vector<LeafChoice> chooseLeavesToImage(const core::PlantTraits& traits, int count,
-                                            const Eigen::Vector3d& viewpoint_base) {
-  // Collared leaves top first, then the whorl: rolled and seen narrow, its image often holds
-  // too little blade for a texture window, so it is imaged only when no other leaf can be.
+std::vector<int> leafImagingOrder(const core::PlantTraits& traits) {
+  // The whorl last: rolled and seen narrow, its image often holds too little blade for a
+  // texture window, so it is imaged only when no other leaf can be.
   std::vector<std::pair<bool, int>> order;  // (collared, index), largest first
   for (const core::LeafTraits& l : traits.leaves) order.emplace_back(!l.whorl, l.index);
   std::stable_sort(order.begin(), order.end(), std::greater<>());
   std::vector<int> indices;
   for (const auto& [collared, index] : order) indices.push_back(index);
+  return indices;
+}
+
+std::vector<LeafChoice> chooseLeavesToImage(const core::PlantTraits& traits, int count,
+                                            const Eigen::Vector3d& viewpoint_base) {
   std::vector<LeafChoice> out;
   int chosen = 0;
-  for (const int index : indices) {
+  for (const int index : leafImagingOrder(traits)) {
     if (chosen >= count) break;
     LeafChoice c = *chooseLeaf(traits, index, viewpoint_base);  // the index is the traits'
     if (c.frame) ++chosen;

@@ -114,10 +114,13 @@ struct LeafChoice {
   std::string reason;                    ///< why passed over
 };
 
-/// The `count` highest leaves (by index, leaves are numbered bottom to top) that have a centre
-/// frame (leafTargetFrame, normals towards viewpoint_base), top first, the whorl leaf after
-/// all collared ones; leaves passed over before the last one chosen are listed too, with the
-/// reason (no normal, short skeleton).
+/// The leaf indices in the order imaging takes them: collared leaves top first (leaves are
+/// numbered bottom to top), then the whorl leaf.
+std::vector<int> leafImagingOrder(const core::PlantTraits& traits);
+
+/// The first `count` leaves in leafImagingOrder that have a centre frame (leafTargetFrame,
+/// normals towards viewpoint_base); leaves passed over before the last one chosen are listed
+/// too, with the reason (no normal, short skeleton).
 std::vector<LeafChoice> chooseLeavesToImage(const core::PlantTraits& traits, int count,
                                             const Eigen::Vector3d& viewpoint_base);
 

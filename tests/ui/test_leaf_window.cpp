@@ -86,7 +86,10 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
   // whorl last.
   ASSERT_EQ(panel.leafSelector()->count(), static_cast<int>(leaves.size()));
   int top = 0, whorl_index = 0;
-  for (const auto& l : leaves) (l.whorl ? whorl_index : top) = std::max(l.whorl ? whorl_index : top, l.index);
+  for (const auto& l : leaves) {
+    int& highest = l.whorl ? whorl_index : top;
+    highest = std::max(highest, l.index);
+  }
   ASSERT_GT(whorl_index, top) << "this plant's whorl was found, above its collared leaves";
   EXPECT_EQ(panel.selectedLeaf(), top);
   EXPECT_EQ(panel.leafSelector()->itemData(panel.leafSelector()->count() - 1).toInt(), whorl_index);
