@@ -14,7 +14,9 @@
 // colour_channel), with and without the channel's mean/std, in a table at the end.
 // Prints accuracy per leaf image and per plant, per severity, next to the thesis's 87.8 %, how
 // many images had no usable window, and the time of feature extraction and of the GLCM on a
-// 512 x 512 window (against scikit-image when installed).
+// 512 x 512 window (against scikit-image when installed). Each model's temperature is fitted
+// as 'train' fits it (5-fold cross-validation over the training plants); the held-out plants'
+// log loss is printed untempered and tempered, with what the "uncertain" band holds.
 //
 // usage: bench-diagnosis [plants_per_class=24] [leaves_per_plant=2] [days=3] [seed=1]
 //                        [renders=flat,3d]
@@ -34,9 +36,12 @@
 #include <vector>
 
 #include "core/diagnosis.h"
+#include "core/diagnosis_cross_validation.h"
 #include "core/glcm.h"
 #include "core/haralick_features.h"
 #include "core/image_io.h"
+#include "core/posterior_temperature.h"
+#include "core/session_diagnosis.h"
 #include "devices/dslr/sim_dslr.h"
 #include "devices/dslr/sim_leaf_centre_shots.h"
 #include "devices/sim/seeded_random.h"
@@ -115,6 +120,18 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
     std::printf("%s: training failed: %s\n", label, model.error().message.c_str());
     return {};
   }
+  // The temperature as 'train' fits it: 5-fold cross-validation over the training plants.
+  std::vector<core::LabelledLeaf> train_leaves;
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    if (shots[i].plant % 2 != 0 || !textures[i]) continue;
+    train_leaves.push_back({std::to_string(i), std::to_string(shots[i].plant),
+                            shots[i].infected ? 1 : 0, textures[i]->features});
+  }
+  auto cv = core::crossValidateDiagnosis(train_leaves, train.classes, train.feature_names, params,
+                                         model->positive_class, 5);
+  auto fit = cv ? core::fitTemperature(cv->log_odds, cv->truth_positive)
+                : core::Result<core::TemperatureFit>(cv.error());
+  if (fit) model->temperature = fit->temperature;
   Counts leaf_all, healthy_leaf;
   std::map<std::string, Counts> leaf_sev, plant_sev_p, plant_sev_l;
   std::map<bool, Counts> leaf_base;
@@ -126,7 +143,9 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
     core::LeafDiagnosis d;
     for (const auto& f : textures[i]->features)
       d.window_posteriors.push_back(model->classifier.posterior(f));
-    d.posterior = core::combinePosteriors(d.window_posteriors, params.combine_windows).value();
+    d.posterior = core::applyTemperature(
+        core::combinePosteriors(d.window_posteriors, params.combine_windows).value(),
+        model->temperature);
     d.p_positive = d.posterior[1];
     d.positive = d.p_positive > 0.5;
     const bool ok = d.positive == s.infected;
@@ -141,12 +160,30 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
     plant_info[s.plant] = &s;
   }
   Counts plant_p, plant_l, healthy_p, healthy_l;
+  // Calibration on the held-out plants: log loss untempered and tempered, and what the
+  // "uncertain" band (core::SessionDiagnosisParams::uncertain_margin about 0.5) holds.
+  const double margin = core::SessionDiagnosisParams{}.uncertain_margin;
+  double loss_raw = 0, loss_cal = 0;
+  int band = 0, band_misses = 0, misses = 0, confident = 0, confident_right = 0;
   for (const auto& [plant, leaves] : by_plant) {
     const Shot& s = *plant_info[plant];
     const auto p = core::diagnosePlant(*model, leaves, core::PosteriorCombination::MeanProbability);
     const auto l =
         core::diagnosePlant(*model, leaves, core::PosteriorCombination::MeanLogProbability);
     const bool okp = p->positive == s.infected, okl = l->positive == s.infected;
+    const double z = core::positiveLogOdds(l->posterior, 1) * model->temperature;
+    const double y = s.infected ? 1.0 : -1.0;
+    auto loss = [](double m) { return m > 0 ? std::log1p(std::exp(-m)) : -m + std::log1p(std::exp(m)); };
+    loss_raw += loss(y * z);
+    loss_cal += loss(y * z / model->temperature);
+    misses += !okl;
+    if (std::abs(l->p_positive - 0.5) < margin) {
+      ++band;
+      band_misses += !okl;
+    } else {
+      ++confident;
+      confident_right += okl;
+    }
     if (!okl && std::getenv("PHENOARM_BENCH_LIST_MISSES")) {
       std::printf("    miss: plant %d severity %.2f p(infected) %.3g; leaves:", plant, s.severity,
                   l->p_positive);
@@ -189,6 +226,20 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
       plant_l.pct(), plant_l.total, healthy_l.pct());
   for (const auto& [bin, c] : plant_sev_l)
     std::printf("      infected %-15s %5.1f %% (n=%d)\n", bin.c_str(), c.pct(), c.total);
+  const double n_plants = static_cast<double>(std::max<std::size_t>(1, by_plant.size()));
+  if (fit) {
+    std::printf(
+        "  calibration: temperature %.3g (5-fold CV on the training plants); held-out plants' "
+        "mean log loss %.3f -> %.3f\n",
+        model->temperature, loss_raw / n_plants, loss_cal / n_plants);
+  } else {
+    std::printf("  calibration: none (%s)\n", fit.error().message.c_str());
+  }
+  std::printf(
+      "    uncertain (|p - 0.5| < %.2f): %d plants, %d of the %d misses; confident calls right "
+      "%.1f %% (%d of %d)\n",
+      margin, band, band_misses, misses, confident ? 100.0 * confident_right / confident : 0.0,
+      confident_right, confident);
   return {leaf_all, plant_l, leaf_sev, plant_sev_l, healthy_leaf, healthy_l};
 }
 

@@ -7,6 +7,7 @@
 
 #include "core/haralick_features.h"
 #include "core/image_io.h"
+#include "core/posterior_temperature.h"
 
 namespace phenoarm::core {
 
@@ -185,7 +186,7 @@ Result<LeafDiagnosis> diagnoseLeaf(const DiagnosisModel& model, const Image8& rg
     out.window_posteriors.push_back(model.classifier.posterior(f));
   auto combined = combinePosteriors(out.window_posteriors, model.params.combine_windows);
   if (!combined) return combined.error();
-  out.posterior = std::move(combined.value());
+  out.posterior = applyTemperature(combined.value(), model.temperature);
   const std::size_t pos = positiveIndex(model);
   out.p_positive = pos < out.posterior.size() ? out.posterior[pos] : 0.0;
   out.positive = out.p_positive > 0.5;

@@ -132,12 +132,17 @@ struct DiagnosisModel {
   DiagnosisParams params;
   std::string positive_class = "infected";  ///< the class a positive call names
   long training_images = 0;
+  /// Each leaf's combined posterior is tempered by this (applyTemperature) before it is
+  /// reported or combined into the plant's, so the plant's probability, and its "uncertain"
+  /// band, mean what they say. `train` fits it on the cross-validation folds' held-out
+  /// plants (fitTemperature). 1: as the classifier gives it (model files without the key).
+  double temperature = 1.0;
 };
 
 /// The call for one leaf image.
 struct LeafDiagnosis {
-  std::vector<double> posterior;  ///< per class of the model, windows combined
-  std::vector<std::vector<double>> window_posteriors;
+  std::vector<double> posterior;  ///< per class of the model, windows combined, tempered
+  std::vector<std::vector<double>> window_posteriors;  ///< as the classifier gives them
   double p_positive = 0;  ///< posterior of the model's positive class
   bool positive = false;  ///< p_positive > 0.5
   LeafTexture texture;

@@ -45,6 +45,7 @@ std::string diagnosisModelToJson(const DiagnosisModel& m) {
   j["variance"] = m.classifier.variance;
   j["epsilon"] = m.classifier.epsilon;
   j["training_images"] = m.training_images;
+  j["temperature"] = m.temperature;
   const auto& p = m.params;
   nlohmann::ordered_json t;
   t["levels"] = p.glcm.levels;
@@ -111,6 +112,12 @@ Result<DiagnosisModel> diagnosisModelFromJson(const std::string& text, const std
     c.epsilon = j.value("epsilon", 0.0);
     m.positive_class = j.at("positive_class").get<std::string>();
     m.training_images = j.value("training_images", 0L);
+    // Added after schema 1 without a version bump: it changes how sure a call is, never the
+    // call, so an older phenoarm that ignores it still calls the same.
+    if (j.contains("temperature")) {
+      if (!j["temperature"].is_number()) return bad(origin, "temperature must be a positive number");
+      m.temperature = j["temperature"].get<double>();
+    }
     const auto& t = j.at("texture");
     auto& p = m.params;
     p.glcm.levels = t.at("levels").get<int>();
@@ -167,6 +174,8 @@ Result<DiagnosisModel> diagnosisModelFromJson(const std::string& text, const std
   } catch (const nlohmann::json::exception& e) {
     return bad(origin, std::string("missing or mistyped field (") + e.what() + ")");
   }
+  if (!(m.temperature > 0.0) || !std::isfinite(m.temperature))
+    return bad(origin, "temperature must be a positive number");
   const auto& c = m.classifier;
   const std::size_t nc = c.classes.size(), nf = c.feature_names.size();
   if (nc < 2 || c.prior.size() != nc || c.class_count.size() != nc || c.mean.size() != nc ||

@@ -9,15 +9,16 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "app/cli/diagnosis_cross_validation.h"
 #include "app/cli/leaf_image_files.h"
 #include "app/cli/session_dirs.h"
 #include "core/diagnosis.h"
+#include "core/diagnosis_cross_validation.h"
 #include "core/diagnosis_model_json.h"
 #include "core/elisa_results.h"
 #include "core/file_io.h"
 #include "core/image_io.h"
 #include "core/leaf_colour_channel.h"
+#include "core/posterior_temperature.h"
 #include "core/truth.h"
 
 namespace phenoarm::app {
@@ -65,7 +66,9 @@ constexpr const char* kUsage =
     "                  (default: fewer, less correlated columns)\n"
     "  --folds K       cross-validation folds (default 5). Images named PLANTID_*.png, and the\n"
     "                  sessions of one plant, are kept in one fold per plant, so the accuracy is\n"
-    "                  that on unseen plants.\n"
+    "                  that on unseen plants. The held-out calls also calibrate the\n"
+    "                  probabilities: a temperature (stored in the model) that makes a call\n"
+    "                  of 0.8 right about 80 % of the time; the calls themselves stay the same.\n"
     "  Exit code 0, 2 on a usage or input error (message on stderr).\n";
 
 const char* const kClasses[] = {"healthy", "infected"};
@@ -337,7 +340,7 @@ int runTrainCommand(int argc, char** argv) {
   }
 
   // Features once per image; training and every fold reuse them.
-  std::vector<LabelledLeaf> leaves;
+  std::vector<core::LabelledLeaf> leaves;
   for (int label = 0; label < 2; ++label) {
     long count = 0, used = 0, windows = 0;
     for (const auto& in : inputs) {
@@ -379,7 +382,7 @@ int runTrainCommand(int argc, char** argv) {
   std::cout << "Model: " << set.images << " images, " << set.x.size() << " windows, "
             << feature_names.size() << " features per window\n";
 
-  auto cv = crossValidateDiagnosis(leaves, set.classes, feature_names, params, kClasses[1],
+  auto cv = core::crossValidateDiagnosis(leaves, set.classes, feature_names, params, kClasses[1],
                                    static_cast<int>(*folds));
   if (!cv) {
     std::cout << "Cross-validation not possible: " << cv.error().message << "\n";
@@ -398,6 +401,18 @@ int runTrainCommand(int argc, char** argv) {
     if (cv->plants > 0) {
       std::snprintf(line, sizeof line, "  per plant accuracy %.1f %% (%ld of %ld)\n",
                     pct(cv->plants_correct, cv->plants), cv->plants_correct, cv->plants);
+      std::cout << line;
+    }
+    auto fit = core::fitTemperature(cv->log_odds, cv->truth_positive);
+    if (!fit) {
+      std::cout << "Probabilities not calibrated (temperature 1): " << fit.error().message << "\n";
+    } else {
+      model->temperature = fit->temperature;
+      std::snprintf(line, sizeof line,
+                    "Calibration: temperature %.3g fitted on the %ld held-out %s calls (mean log "
+                    "loss %.3f -> %.3f)\n",
+                    fit->temperature, fit->calls, cv->plants > 0 ? "plant" : "image",
+                    fit->log_loss_before, fit->log_loss_after);
       std::cout << line;
     }
   }

@@ -66,6 +66,11 @@ grep -q '"schema_version": 1' "$tmp/model.json" || fail "model file has no schem
 cv=$(sed -n 's/.*per image accuracy \([0-9.]*\) %.*/\1/p' "$tmp/train.txt")
 [ -n "$cv" ] || fail "no cross-validated accuracy printed"
 echo "cross-validated accuracy per image (3 folds by plant): $cv %"
+# The held-out calls calibrate the probabilities: the fitted temperature is printed and stored.
+temperature=$(sed -n 's/^Calibration: temperature \([0-9.e+]*\) fitted on the 12 held-out plant calls.*/\1/p' "$tmp/train.txt")
+[ -n "$temperature" ] || fail "no calibration over the 12 training plants printed: $(grep -i calib "$tmp/train.txt")"
+python3 -c "import json, sys; t = json.load(open(sys.argv[1]))['temperature']; sys.exit(not (abs(t - float(sys.argv[2])) <= 0.01 * t and t >= 1))" \
+  "$tmp/model.json" "$temperature" || fail "model.json's temperature is not the printed $temperature"
 
 # Held-out plants. Bound 75 % per image: well above chance (50 %, what swapped labels, shuffled
 # features or unnormalised posteriors give) and below bench-diagnosis's figure for strong

@@ -84,14 +84,18 @@ for s in sys.argv[1:]:
 PY
 cat "$tmp/calls.txt"
 # Both kinds of plant are among them (half the seeds are infected; checked for seeds 1..4),
-# and every call matches the truth: the infected plants' severities (0.3..1, x0.8..1.2 per
-# leaf) are in the range where the test_cli_diagnosis model is right on most leaves, and two
-# leaves per plant are combined.
+# and every plant's probability is on its truth's side of 0.5: the infected plants' severities
+# (0.3..1, x0.8..1.2 per leaf) are in the range where the test_cli_diagnosis model is right on
+# most leaves, and two leaves per plant are combined. The model's probabilities are calibrated
+# on only 16 training plants, so a plant near 0.5 may be called "uncertain" (that is the call
+# for a lab to confirm by ELISA, not a wrong one); none may be called the wrong way.
 grep -q " infected " "$tmp/calls.txt" || fail "no infected plant among the simulated ones"
 grep -q " healthy " "$tmp/calls.txt" || fail "no healthy plant among the simulated ones"
-correct=$(awk '($2 == "infected" && $4 == "positive") || ($2 == "healthy" && $4 == "negative")' "$tmp/calls.txt" | wc -l)
-echo "per-plant diagnosis of imaged simulated plants: $correct of $plants correct"
-[ "$correct" -eq "$plants" ] || fail "only $correct of $plants plants called right"
+correct=$(awk '($2 == "infected" && $5 > 0.5) || ($2 == "healthy" && $5 < 0.5)' "$tmp/calls.txt" | wc -l)
+wrong=$(awk '($2 == "infected" && $4 == "negative") || ($2 == "healthy" && $4 == "positive")' "$tmp/calls.txt" | wc -l)
+echo "per-plant diagnosis of imaged simulated plants: $correct of $plants on the right side of 0.5, $wrong called wrong"
+[ "$correct" -eq "$plants" ] || fail "only $correct of $plants plants on the right side of 0.5"
+[ "$wrong" -eq 0 ] || fail "$wrong plants called the wrong way"
 
 # A second image-leaves run images nothing new.
 expect 0 "imaged before" "$cli" image-leaves "${sessions[0]}" --arm "127.0.0.1:$port" --settle-ms 0

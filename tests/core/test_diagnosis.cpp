@@ -7,6 +7,7 @@
 
 #include "core/haralick_features.h"
 #include "core/image_io.h"
+#include "core/posterior_temperature.h"
 #include "devices/dslr/sim_leaf_renderer.h"
 #include "tests/support/temp_dir.h"
 
@@ -55,23 +56,46 @@ TEST(Diagnosis, TrainsFromAFolderAndSeparatesStrongSymptoms) {
   EXPECT_EQ(model->classifier.classes, (std::vector<std::string>{"healthy", "infected"}));
   EXPECT_EQ(model->training_images, 12);
   std::vector<phenoarm::core::LeafDiagnosis> plant;
+  std::vector<phenoarm::core::Image8> plant_images;
   for (int k = 0; k < 3; ++k) {
     for (bool infected : {false, true}) {
       dev::SimLeafAppearance a;
       a.seed = 900 + k * 2 + infected;
       a.infected = infected;
       a.severity = 0.9;
-      auto d = phenoarm::core::diagnoseLeaf(*model, dev::renderSimLeaf(camera, a));
+      auto image = dev::renderSimLeaf(camera, a);
+      auto d = phenoarm::core::diagnoseLeaf(*model, image);
       ASSERT_TRUE(d.ok()) << d.error().message;
       EXPECT_EQ(d->positive, infected) << "seed " << a.seed << " p " << d->p_positive;
       EXPECT_NEAR(d->posterior[0] + d->posterior[1], 1.0, 1e-9);
-      if (infected) plant.push_back(std::move(d.value()));
+      if (infected) {
+        plant.push_back(std::move(d.value()));
+        plant_images.push_back(std::move(image));
+      }
     }
   }
   auto call = phenoarm::core::diagnosePlant(*model, plant);
   ASSERT_TRUE(call.ok());
   EXPECT_TRUE(call->positive);
   EXPECT_EQ(call->leaves, 3u);
+
+  // The model's temperature divides each leaf's log-odds, and so the plant's; the calls stay.
+  auto tempered = *model;
+  tempered.temperature = 4.0;
+  std::vector<phenoarm::core::LeafDiagnosis> tempered_plant;
+  for (std::size_t i = 0; i < plant.size(); ++i) {
+    const auto& leaf = plant[i];
+    auto d = phenoarm::core::diagnoseLeaf(tempered, plant_images[i]);
+    ASSERT_TRUE(d.ok());
+    EXPECT_NEAR(phenoarm::core::positiveLogOdds(d->posterior, 1),
+                phenoarm::core::positiveLogOdds(leaf.posterior, 1) / 4.0, 1e-6);
+    EXPECT_EQ(d->positive, leaf.positive);
+    tempered_plant.push_back(std::move(d.value()));
+  }
+  auto tempered_call = phenoarm::core::diagnosePlant(tempered, tempered_plant);
+  ASSERT_TRUE(tempered_call.ok());
+  EXPECT_NEAR(phenoarm::core::positiveLogOdds(tempered_call->posterior, 1),
+              phenoarm::core::positiveLogOdds(call->posterior, 1) / 4.0, 1e-6);
 }
 
 TEST(Diagnosis, TrainingFolderErrorsSayWhatToDo) {

@@ -34,6 +34,7 @@ DiagnosisModel smallModel() {
   c.epsilon = 1e-9;
   m.training_images = 8;
   m.params.windows.side_px = 64;
+  m.temperature = 12.5;
   return m;
 }
 
@@ -54,6 +55,7 @@ TEST(DiagnosisModelJson, RoundTripsEverything) {
   EXPECT_EQ(back->params.windows.side_px, 64);
   EXPECT_EQ(back->params.glcm.angles_rad, m.params.glcm.angles_rad);
   EXPECT_EQ(back->training_images, 8);
+  EXPECT_EQ(back->temperature, 12.5);
   // Same numbers in, same posterior out.
   const std::vector<double> x(m.classifier.feature_names.size(), 0.3);
   EXPECT_EQ(back->classifier.posterior(x), m.classifier.posterior(x));
@@ -237,4 +239,18 @@ TEST(DiagnosisModelJson, TheFormerBuiltInModelStillLoads) {
       *old, phenoarm::devices::renderSimLeaf(phenoarm::devices::SimDslrCamera{}, a));
   ASSERT_TRUE(d.ok()) << d.error().message;
   EXPECT_NEAR(d->posterior[0] + d->posterior[1], 1.0, 1e-9);
+}
+
+TEST(DiagnosisModelJson, TemperatureIsOneWithoutTheKeyAndMustBePositive) {
+  auto j = nlohmann::json::parse(diagnosisModelToJson(smallModel()));
+  j.erase("temperature");
+  auto old = diagnosisModelFromJson(j.dump(), "old.json");
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_EQ(old->temperature, 1.0);
+  for (const nlohmann::json& bad : {nlohmann::json(0.0), nlohmann::json(-3.0), nlohmann::json("x")}) {
+    j["temperature"] = bad;
+    auto r = diagnosisModelFromJson(j.dump(), "bad.json");
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error().message.find("temperature"), std::string::npos) << r.error().message;
+  }
 }
