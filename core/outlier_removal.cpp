@@ -68,14 +68,16 @@ FlyingPixelResult removeFlyingPixels(const Cloud& view, const FlyingPixelParams&
         const std::size_t i = static_cast<std::size_t>(row) * w + col;
         if (!confident[i]) continue;
         const TofPoint& p = view.points[i];
-        const float range = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
-        const float jump = static_cast<float>(params.max_jump_per_m) * range;
-        const float jump2 = jump * jump;
+        // (max_jump_per_m * range)^2, without the square root.
+        const float jump_per_m = static_cast<float>(params.max_jump_per_m);
+        const float jump2 = jump_per_m * jump_per_m * (p.x * p.x + p.y * p.y + p.z * p.z);
+        // Counting stops at min_support: only whether it is reached matters, and most pixels
+        // (background surfaces) reach it at their first neighbour.
         int support = 0;
-        for (int dr = -1; dr <= 1; ++dr) {
+        for (int dr = -1; dr <= 1 && support < params.min_support; ++dr) {
           const int r = row + dr;
           if (r < 0 || r >= h) continue;
-          for (int dc = -1; dc <= 1; ++dc) {
+          for (int dc = -1; dc <= 1 && support < params.min_support; ++dc) {
             const int c = col + dc;
             if ((dr == 0 && dc == 0) || c < 0 || c >= w) continue;
             const std::size_t j = static_cast<std::size_t>(r) * w + c;
