@@ -30,7 +30,16 @@ double spanEstimate(const std::vector<double>& u) {
 }
 
 /// Width profile along the skeleton: in each slice, the extent of the points across the
-/// skeleton along their main lateral direction.
+/// skeleton, measured horizontally at right angles to it. A maize blade's width lies about
+/// level (its midrib arches in a vertical plane), while the ToF's range noise and the views'
+/// misregistration spread a narrow blade's points along the view rays: the points' main
+/// lateral direction (kept where the skeleton is steeper than kMaxLevelAcrossElevation, so
+/// level has no meaning) is then often the noise, not the blade. bench-pipeline --plants 320
+/// (seeds 1000+ / 20000+): leaf width error mean 48.9 / 46.9 % with the main direction,
+/// 31.0 / 31.6 % horizontal (median 16.4 / 15.8 against 16.5 / 16.2 %), area mean 45.4 /
+/// 44.7 against 36.2 / 36.3 %.
+constexpr double kMaxLevelAcrossElevation = 1.27;  // 73 deg: steeper, the whorl's upright part
+
 struct WidthProfile {
   double max_width = 0;
   double area = 0;
@@ -51,8 +60,10 @@ WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::ve
     if (offsets[b].size() < 3) continue;
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (const auto& o : offsets[b]) cov += o * o.transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    const Eigen::Vector3d across = es.eigenvectors().col(2);
+    Eigen::Vector3d across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+    const Eigen::Vector3d tangent = pointAtArc(skel, (b + 1) * slice) - pointAtArc(skel, b * slice);
+    const Eigen::Vector3d level = tangent.cross(Eigen::Vector3d::UnitZ());
+    if (level.norm() > std::cos(kMaxLevelAcrossElevation) * tangent.norm()) across = level.normalized();
     std::vector<double> u;
     for (const auto& o : offsets[b]) u.push_back(o.dot(across));
     std::sort(u.begin(), u.end());

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -113,6 +114,34 @@ TEST(PlantTraitsMeasure, AnalyticSeedling) {
   EXPECT_NEAR(*low.area_m2, 0.15 * 0.015, 0.3 * 0.15 * 0.015);
   EXPECT_EQ(low.skeleton_base.front(), low.base_base);
   EXPECT_EQ(low.skeleton_base.back(), low.tip_base);
+}
+
+// A narrow blade (6 mm) whose points the range noise spreads along the view rays (3 mm,
+// more than the blade's own spread across) is measured across, level and at right angles to
+// its midrib, not along the noise: the points' main lateral direction would be the rays.
+TEST(PlantTraitsMeasure, NarrowBladeWidthIsNotTheRangeNoise) {
+  Seedling s = seedling();
+  const auto surface = [](double az, double z) {
+    return Eigen::Vector3d(0.8 + kStemRadius * std::cos(az), kStemRadius * std::sin(az), z);
+  };
+  // The low leaf replaced by a 6 mm one pointing away from a camera that looks down at 40 deg.
+  s.points = fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
+  auto narrow = fx::ribbonLeaf(surface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.006, 0.0015);
+  const Eigen::Vector3f ray = Eigen::Vector3f(std::cos(0.7f), 0.0f, -std::sin(0.7f));
+  std::mt19937 rng(7);
+  std::normal_distribution<float> range_noise(0.0f, 0.003f);
+  for (auto& p : narrow) p += range_noise(rng) * ray;
+  fx::append(s.points, narrow);
+  fx::append(s.points, fx::ribbonLeaf(surface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001));
+  fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, 1.5, 1.3, 0.12,
+                                      0.006, 0.003, 0.001));
+  MergedCloud cloud;
+  cloud.points_base = s.points;
+  const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+  const PlantTraits t = measurePlantTraits(cloud, seg, {}, analyticTraits());
+  ASSERT_EQ(t.leaf_count, 3);
+  ASSERT_TRUE(t.leaves[0].width_m);
+  EXPECT_NEAR(*t.leaves[0].width_m, 0.006, 0.002);
 }
 
 TEST(PlantTraitsMeasure, SilhouetteDiameterOfACylinderSeenByOneCamera) {
