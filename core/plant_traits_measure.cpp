@@ -45,6 +45,32 @@ struct WidthProfile {
   double area = 0;
 };
 
+/// The widths of the slices that saw too few points to measure (0), for the area: between
+/// seen slices linearly interpolated, before the first held at its width (the blade is wide
+/// at the collar), after the last tapered linearly to zero at the skeleton's end (the tip).
+/// Without it the area counted unseen stretches as no leaf: bench-pipeline --plants 320
+/// (seeds 1000+ / 20000+), leaf area error median 27.7 / 27.0 -> 21.9 / 21.6 %, mean 36.2 /
+/// 36.3 -> 35.2 / 34.7 %.
+std::vector<double> fillUnseenSlices(const std::vector<double>& w) {
+  const int bins = static_cast<int>(w.size());
+  int first = -1, last = -1;
+  for (int b = 0; b < bins; ++b) {
+    if (w[b] <= 0) continue;
+    if (first < 0) first = b;
+    last = b;
+  }
+  std::vector<double> out = w;
+  if (first < 0) return out;
+  for (int b = 0; b < first; ++b) out[b] = w[first];
+  for (int b = first + 1, prev = first; b <= last; ++b) {
+    if (w[b] <= 0) continue;
+    for (int k = prev + 1; k < b; ++k) out[k] = w[prev] + (w[b] - w[prev]) * (k - prev) / (b - prev);
+    prev = b;
+  }
+  for (int b = last + 1; b < bins; ++b) out[b] = w[last] * (bins - b - 0.5) / (bins - last);
+  return out;
+}
+
 WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::vector<Eigen::Vector3d>& skel,
                           double length, double slice, double edge_allowance) {
   const int bins = std::max(1, static_cast<int>(std::ceil(length / slice)));
@@ -69,13 +95,14 @@ WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::ve
     std::sort(u.begin(), u.end());
     w[b] = spanEstimate(u) + edge_allowance;
   }
+  const std::vector<double> area_width = fillUnseenSlices(w);
   // Widest slice after a 3-slice median, so one stray point does not set the width.
   for (int b = 0; b < bins; ++b) {
     double a = w[std::max(0, b - 1)], c = w[b], d = w[std::min(bins - 1, b + 1)];
     const double m = std::max(std::min(a, c), std::min(std::max(a, c), d));
     prof.max_width = std::max(prof.max_width, m);
     const double seg = std::min(slice, length - b * slice);
-    prof.area += c * seg;
+    prof.area += area_width[b] * seg;
   }
   return prof;
 }

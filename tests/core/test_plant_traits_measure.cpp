@@ -144,6 +144,31 @@ TEST(PlantTraitsMeasure, NarrowBladeWidthIsNotTheRangeNoise) {
   EXPECT_NEAR(*t.leaves[0].width_m, 0.006, 0.002);
 }
 
+// A stretch of blade the cameras did not see (15 mm, more than one 10 mm width slice) still
+// counts towards the area, at the width of the blade on either side of it.
+TEST(PlantTraitsMeasure, AnUnseenStretchOfBladeKeepsItsArea) {
+  const Seedling full = seedling();
+  Seedling gap = full;
+  gap.points.clear();
+  for (const auto& p : full.points) {
+    const auto pr = projectOntoSkeleton(full.low_midrib, p.cast<double>());
+    const bool hidden = pr.offset.norm() < 0.02 && pr.arc_m > 0.070 && pr.arc_m < 0.085;
+    if (!hidden) gap.points.push_back(p);
+  }
+  ASSERT_LT(gap.points.size(), full.points.size());
+  const auto lowLeafArea = [](const Seedling& s) {
+    MergedCloud cloud;
+    cloud.points_base = s.points;
+    const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+    const PlantTraits t = measurePlantTraits(cloud, seg, {}, analyticTraits());
+    EXPECT_EQ(t.leaf_count, 3);
+    return t.leaves.empty() || !t.leaves[0].area_m2 ? 0.0 : *t.leaves[0].area_m2;
+  };
+  const double with_all = lowLeafArea(full), with_gap = lowLeafArea(gap);
+  ASSERT_GT(with_all, 0.0);
+  EXPECT_NEAR(with_gap / with_all, 1.0, 0.03) << with_gap << " against " << with_all;
+}
+
 TEST(PlantTraitsMeasure, SilhouetteDiameterOfACylinderSeenByOneCamera) {
   // A 12 mm stem 0.8 m in front of a camera with 0.25 deg pixels, rendered ray by ray.
   constexpr double kDiameter = 0.012, kPitch = 0.25 * kPiTest / 180;
