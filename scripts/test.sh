@@ -8,5 +8,7 @@ cd build
 if [ -n "${DISPLAY:-}" ] && [ -z "${CI:-}" ]; then
   ctest --output-on-failure -j "$(nproc)"
 else
-  xvfb-run -a -s "-screen 0 1280x1024x24" ctest --output-on-failure -j "$(nproc)"
+  # -noreset: by default Xvfb resets when its last client leaves, and a GUI test starting
+  # during that reset cannot connect ("could not connect to display"), seen once in CI.
+  xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --output-on-failure -j "$(nproc)"
 fi
