@@ -163,7 +163,8 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
   // Calibration on the held-out plants: log loss untempered and tempered, and what the
   // "uncertain" band (core::SessionDiagnosisParams::uncertain_margin about 0.5) holds.
   const double margin = core::SessionDiagnosisParams{}.uncertain_margin;
-  double loss_raw = 0, loss_cal = 0;
+  std::vector<double> plant_log_odds;  // untempered
+  std::vector<bool> plant_infected;
   int band = 0, band_misses = 0, misses = 0, confident = 0, confident_right = 0;
   for (const auto& [plant, leaves] : by_plant) {
     const Shot& s = *plant_info[plant];
@@ -171,11 +172,8 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
     const auto l =
         core::diagnosePlant(*model, leaves, core::PosteriorCombination::MeanLogProbability);
     const bool okp = p->positive == s.infected, okl = l->positive == s.infected;
-    const double z = core::positiveLogOdds(l->posterior, 1) * model->temperature;
-    const double y = s.infected ? 1.0 : -1.0;
-    auto loss = [](double m) { return m > 0 ? std::log1p(std::exp(-m)) : -m + std::log1p(std::exp(m)); };
-    loss_raw += loss(y * z);
-    loss_cal += loss(y * z / model->temperature);
+    plant_log_odds.push_back(core::positiveLogOdds(l->posterior, 1) * model->temperature);
+    plant_infected.push_back(s.infected);
     misses += !okl;
     if (std::abs(l->p_positive - 0.5) < margin) {
       ++band;
@@ -226,13 +224,13 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
       plant_l.pct(), plant_l.total, healthy_l.pct());
   for (const auto& [bin, c] : plant_sev_l)
     std::printf("      infected %-15s %5.1f %% (n=%d)\n", bin.c_str(), c.pct(), c.total);
-  const double n_plants = static_cast<double>(std::max<std::size_t>(1, by_plant.size()));
-  if (fit) {
+  if (fit && !plant_log_odds.empty()) {
     std::printf(
         "  calibration: temperature %.3g (5-fold CV on the training plants); held-out plants' "
         "mean log loss %.3f -> %.3f\n",
-        model->temperature, loss_raw / n_plants, loss_cal / n_plants);
-  } else {
+        model->temperature, core::meanLogLoss(plant_log_odds, plant_infected, 1.0),
+        core::meanLogLoss(plant_log_odds, plant_infected, model->temperature));
+  } else if (!fit) {
     std::printf("  calibration: none (%s)\n", fit.error().message.c_str());
   }
   std::printf(

@@ -118,10 +118,6 @@ Result<std::vector<double>> leafColourAnomalyFeatures(const std::vector<float>& 
       dev.push_back((sm[x] - ref) * scale);
     }
   }
-  if (dev.size() < 16) {
-    return makeError(ErrorCode::InvalidInput,
-                     "The leaf has fewer than 16 pixels: no colour anomaly features.");
-  }
   // Shares as log10(share + 0.1 %): a healthy leaf's are ~0 with a tiny spread, a mild
   // one's a few percent; on the log scale both classes are nearer normal, as naive Bayes
   // assumes (bench-diagnosis, 3d, seeds 1 and 2, before the window fallback of

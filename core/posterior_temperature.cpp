@@ -14,6 +14,7 @@ double logLoss(double s) {
   return s > 0 ? std::log1p(std::exp(-s)) : -s + std::log1p(std::exp(s));
 }
 
+// The mean log loss with the log-odds scaled by w = 1 / T (the search runs over w).
 double meanLoss(const std::vector<double>& z, const std::vector<bool>& y, double w) {
   double sum = 0;
   for (std::size_t i = 0; i < z.size(); ++i) sum += logLoss((y[i] ? 1.0 : -1.0) * w * z[i]);
@@ -21,6 +22,11 @@ double meanLoss(const std::vector<double>& z, const std::vector<bool>& y, double
 }
 
 }  // namespace
+
+double meanLogLoss(const std::vector<double>& log_odds, const std::vector<bool>& positive,
+                   double temperature) {
+  return meanLoss(log_odds, positive, 1.0 / temperature);
+}
 
 std::vector<double> applyTemperature(const std::vector<double>& posterior, double temperature) {
   if (posterior.empty() || temperature == 1.0) return posterior;

@@ -34,6 +34,11 @@ struct TemperatureFit {
 Result<TemperatureFit> fitTemperature(const std::vector<double>& log_odds,
                                       const std::vector<bool>& positive);
 
+/// Mean -log p(true class) of the calls sigmoid(log_odds / temperature) against `positive`
+/// (same sizes, not empty), without overflow for any log-odds.
+double meanLogLoss(const std::vector<double>& log_odds, const std::vector<bool>& positive,
+                   double temperature);
+
 /// log p(positive) - log p(other) of a two-class posterior, probabilities floored at 1e-300.
 double positiveLogOdds(const std::vector<double>& posterior, std::size_t positive);
 

@@ -2,6 +2,7 @@
 #include "core/diagnosis.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,19 @@
 
 using phenoarm::core::combinePosteriors;
 using phenoarm::core::PosteriorCombination;
+
+namespace {
+
+// A flat simulated DSLR leaf image (the default camera).
+phenoarm::core::Image8 simLeaf(std::uint64_t seed, bool infected, double severity) {
+  phenoarm::devices::SimLeafAppearance a;
+  a.seed = seed;
+  a.infected = infected;
+  a.severity = severity;
+  return phenoarm::devices::renderSimLeaf(phenoarm::devices::SimDslrCamera{}, a);
+}
+
+}  // namespace
 
 TEST(Diagnosis, CombinePosteriorsByHand) {
   const std::vector<std::vector<double>> p{{0.9, 0.1}, {0.5, 0.5}};
@@ -36,18 +50,12 @@ TEST(Diagnosis, CombinePosteriorsByHand) {
 // and healthy leaves not seen in training are called right. Strong symptoms (severity 0.9,
 // whole view) are the easy case; the bench reports the hard ones.
 TEST(Diagnosis, TrainsFromAFolderAndSeparatesStrongSymptoms) {
-  namespace dev = phenoarm::devices;
   phenoarm::testing::TempDir dir("diagnosis_train");
-  const dev::SimDslrCamera camera;
   for (int k = 0; k < 6; ++k) {
     for (bool infected : {false, true}) {
-      dev::SimLeafAppearance a;
-      a.seed = 100 + k * 2 + infected;
-      a.infected = infected;
-      a.severity = 0.9;
       auto st = phenoarm::core::writeImage(
           dir.path() / (infected ? "infected" : "healthy") / ("leaf" + std::to_string(k) + ".png"),
-          dev::renderSimLeaf(camera, a));
+          simLeaf(100 + k * 2 + infected, infected, 0.9));
       ASSERT_TRUE(st.ok()) << st.error().message;
     }
   }
@@ -59,14 +67,11 @@ TEST(Diagnosis, TrainsFromAFolderAndSeparatesStrongSymptoms) {
   std::vector<phenoarm::core::Image8> plant_images;
   for (int k = 0; k < 3; ++k) {
     for (bool infected : {false, true}) {
-      dev::SimLeafAppearance a;
-      a.seed = 900 + k * 2 + infected;
-      a.infected = infected;
-      a.severity = 0.9;
-      auto image = dev::renderSimLeaf(camera, a);
+      const std::uint64_t seed = 900 + k * 2 + infected;
+      auto image = simLeaf(seed, infected, 0.9);
       auto d = phenoarm::core::diagnoseLeaf(*model, image);
       ASSERT_TRUE(d.ok()) << d.error().message;
-      EXPECT_EQ(d->positive, infected) << "seed " << a.seed << " p " << d->p_positive;
+      EXPECT_EQ(d->positive, infected) << "seed " << seed << " p " << d->p_positive;
       EXPECT_NEAR(d->posterior[0] + d->posterior[1], 1.0, 1e-9);
       if (infected) {
         plant.push_back(std::move(d.value()));
@@ -108,12 +113,7 @@ TEST(Diagnosis, TrainingFolderErrorsSayWhatToDo) {
 
 // A colour channel appends columns and leaves the grey ones as they were.
 TEST(Diagnosis, ColourChannelAppendsItsColumnsToTheGreyOnes) {
-  namespace dev = phenoarm::devices;
-  dev::SimLeafAppearance a;
-  a.seed = 77;
-  a.infected = true;
-  a.severity = 0.5;
-  const auto rgb = dev::renderSimLeaf(dev::SimDslrCamera{}, a);
+  const auto rgb = simLeaf(77, true, 0.5);
   phenoarm::core::DiagnosisParams grey;
   grey.colour_channel = phenoarm::core::ColourChannel::None;
   phenoarm::core::DiagnosisParams colour = grey;
@@ -142,12 +142,7 @@ TEST(Diagnosis, ColourChannelAppendsItsColumnsToTheGreyOnes) {
 // leaf (so a leaf's combined posterior counts them once), and are those of
 // leafColourAnomalyFeatures on the segmented leaf.
 TEST(Diagnosis, LeafColourAnomalyColumnsAreTheLeafsOnEveryWindow) {
-  namespace dev = phenoarm::devices;
-  dev::SimLeafAppearance a;
-  a.seed = 78;
-  a.infected = true;
-  a.severity = 0.3;
-  const auto rgb = dev::renderSimLeaf(dev::SimDslrCamera{}, a);
+  const auto rgb = simLeaf(78, true, 0.3);
   phenoarm::core::DiagnosisParams without;
   without.colour_channel = phenoarm::core::ColourChannel::Hue;
   without.leaf_colour_anomaly = false;
