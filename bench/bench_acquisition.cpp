@@ -6,7 +6,7 @@
 // garbage, drop, alarm) and every outcome is checked to be a complete loadable session or a
 // consistent .partial folder (incomplete.json listing exactly the view files kept).
 // Usage: bench-acquisition [CYCLES] [TIME_SCALE] [FAULT_PROBABILITY]
-//        (default 10 acquisitions of 3 views, 10x, no faults)
+//        (default 10 acquisitions of the default plan's views, 10x, no faults)
 #include <unistd.h>
 #include <algorithm>
 #include <chrono>
@@ -46,13 +46,14 @@ void row(const char* name, const std::vector<double>& seconds) {
 
 /// Empty when the outcome is a complete session or a consistent partial folder; else what is
 /// wrong (a lost or corrupted session).
-std::string checkOutcome(const AcquisitionResult& r, const fs::path& out, const std::string& id) {
+std::string checkOutcome(const AcquisitionResult& r, const fs::path& out, const std::string& id,
+                         std::size_t planned_views) {
   std::error_code ec;
   const fs::path final_dir = out / id, partial = out / (id + ".partial");
   if (r.status) {
     auto s = core::loadSession(final_dir);
     if (!s) return "complete session does not load: " + s.error().message;
-    if (s->views.size() != 3)
+    if (s->views.size() != planned_views)
       return "complete session has " + std::to_string(s->views.size()) + " views";
     if (fs::exists(partial, ec) || fs::exists(final_dir / kIncompleteMarker, ec))
       return "stale partial data";
@@ -127,7 +128,7 @@ int main(int argc, char** argv) {
     core::NullProgress progress;
     request.created_utc = "2026-12-14T10:00:00Z";  // ids differ by plant id
     const AcquisitionResult r = acquireSession(arm, camera, request, out, options, progress);
-    const std::string problem = checkOutcome(r, out, "2026-12-14T10-00-00Z_" + request.plant.id);
+    const std::string problem = checkOutcome(r, out, "2026-12-14T10-00-00Z_" + request.plant.id, request.plan.views.size());
     if (!problem.empty()) {
       ++violations;
       std::fprintf(stderr, "cycle %d: LOST OR CORRUPTED: %s\n", c, problem.c_str());
@@ -162,9 +163,9 @@ int main(int argc, char** argv) {
   fs::remove_all(out, ec);
 
   std::printf(
-      "bench-acquisition: %d acquisitions x 3 views, melfa-sim time scale %.1f, override %d %%, "
+      "bench-acquisition: %d acquisitions x %zu views, melfa-sim time scale %.1f, override %d %%, "
       "random fault probability %.3f per command\n",
-      cycles, time_scale, co.override_percent, fault_p);
+      cycles, sim::ViewArc{}.azimuths_deg.size(), time_scale, co.override_percent, fault_p);
   std::printf("  %-34s %9s %9s %9s\n", "per view", "median", "p90", "max");
   row("moveTo (wall)", move);
   row("simulated motion time (real)", motion);

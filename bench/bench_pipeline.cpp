@@ -2,7 +2,7 @@
 // Accuracy and speed of the 3D pipeline on simulated plants with known truth.
 //
 // usage: bench-pipeline [--plants N] [--seed S] [--repeats R] [--open3d 0|1] [--open3d-dir DIR]
-//                       [--open3d-input raw|filtered]
+//                       [--open3d-input raw|filtered] [--views N]
 // Simulates N plants across V2..V5 (default 64), runs the pipeline with both segmentation
 // methods and prints the accuracy table against truth and the per-stage timing (median
 // over plants of the fastest of R runs, one thread). Then (unless --open3d 0) it writes
@@ -13,6 +13,8 @@
 // --open3d-input filtered gives Open3D the views after our flying-pixel filter (a step its
 // version lacks), so that both filter and cluster the same points; raw (default) gives it
 // the views as recorded.
+// --views N simulates N views spread over the default arc's 70 degrees instead of its 5: 3 is
+// the thesis's plan, for which the speed target is set.
 // The interpreter is $PHENOARM_PYTHON, else /usr/bin/python3 (Debian's, which has the
 // package; a python3 earlier on PATH may be another one), else python3.
 #include <unistd.h>
@@ -35,6 +37,7 @@
 #include "core/pipeline.h"
 #include "core/trait_evaluation.h"
 #include "core/truth.h"
+#include "devices/acquisition/view_planner.h"
 #include "devices/sim/session_simulator.h"
 
 namespace {
@@ -49,6 +52,7 @@ struct Options {
   bool open3d = true;
   std::string open3d_dir;  ///< empty: a temporary folder, removed afterwards
   bool open3d_filtered = false;
+  int views = 0;  ///< 0: the default arc's
 };
 
 Options parseOptions(int argc, char** argv) {
@@ -61,6 +65,7 @@ Options parseOptions(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--open3d-dir")) o.open3d_dir = argv[i + 1];
     if (!std::strcmp(argv[i], "--open3d-input"))
       o.open3d_filtered = !std::strcmp(argv[i + 1], "filtered");
+    if (!std::strcmp(argv[i], "--views")) o.views = std::atoi(argv[i + 1]);
   }
   return o;
 }
@@ -253,8 +258,10 @@ int main(int argc, char** argv) {
   std::vector<core::LoadedSession> sessions;
   std::vector<core::PlantTruth> truths;
   core::NullProgress quiet;
+  devices::sim::SimulatedSessionParams sim;
+  if (opt.views > 0) sim.views.azimuths_deg = devices::spreadAzimuths(opt.views);
   for (int i = 0; i < opt.plants; ++i) {
-    auto plant = bench::simulatePlant({}, static_cast<std::uint64_t>(opt.seed + i), dir);
+    auto plant = bench::simulatePlant(sim, static_cast<std::uint64_t>(opt.seed + i), dir);
     if (!plant) {
       std::fprintf(stderr, "simulation failed: %s\n", plant.error().message.c_str());
       return 1;
@@ -269,9 +276,10 @@ int main(int argc, char** argv) {
     for (const auto& v : s.views) raw_points += v.size();
   }
   std::printf(
-      "phenoarm pipeline benchmark: %d simulated plants (V2..V5, seeds %d..%d), %zu raw pixels per "
-      "plant\n\n",
-      opt.plants, opt.seed, opt.seed + opt.plants - 1, raw_points / sessions.size());
+      "phenoarm pipeline benchmark: %d simulated plants (V2..V5, seeds %d..%d), %zu views, %zu raw "
+      "pixels per plant\n\n",
+      opt.plants, opt.seed, opt.seed + opt.plants - 1, sim.views.azimuths_deg.size(),
+      raw_points / sessions.size());
 
   const std::vector<std::pair<const char*, core::SegmentationMethod>> methods = {
       {"thesis", core::SegmentationMethod::Thesis}, {"robust", core::SegmentationMethod::Robust}};

@@ -108,7 +108,7 @@ WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::ve
 }
 
 std::optional<Eigen::Vector3d> surfaceNormal(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& at,
-                                             double radius) {
+                                             double radius, bool rolled) {
   std::vector<Eigen::Vector3d> near;
   for (const auto& p : pts) {
     if ((p - at).norm() <= radius) near.push_back(p);
@@ -120,9 +120,17 @@ std::optional<Eigen::Vector3d> surfaceNormal(const std::vector<Eigen::Vector3d>&
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& p : near) cov += (p - mean) * (p - mean).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  // A flat patch: the smallest spread must be clearly below the others.
-  if (es.eigenvalues()(0) > 0.5 * es.eigenvalues()(1)) return std::nullopt;
+  // A flat patch: the smallest spread must be clearly below the others. A rolled leaf (the
+  // whorl) is a curved strip whose ratio sits near this bound whichever way it is seen; its
+  // least-spread direction still faces the broad side of the roll, the side to image, and
+  // points sideways, as the leaf stands upright.
   Eigen::Vector3d n = es.eigenvectors().col(0);
+  if (rolled) {
+    n.z() = 0;
+    if (n.norm() < 0.1) return std::nullopt;
+    return n.normalized();
+  }
+  if (es.eigenvalues()(0) > 0.5 * es.eigenvalues()(1)) return std::nullopt;
   if (n.z() < 0) n = -n;
   return n;
 }
@@ -335,7 +343,7 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     } else {
       traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": too few points across the blade; width and area are null");
     }
-    lt.center_normal_base = surfaceNormal(lpd, lt.center_base, params.normal_radius_m);
+    lt.center_normal_base = surfaceNormal(lpd, lt.center_base, params.normal_radius_m, leaf.whorl);
     if (!lt.center_normal_base) {
       traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no flat patch at the centre; normal is null");
     }

@@ -65,7 +65,8 @@ struct StationSettings {
   QString calibration_file;
 
   // View plan (the arc around the plant; azimuths from devices::spreadAzimuths).
-  int view_count = 3;               ///< the thesis: three views over 70 degrees
+  /// The simulator's default arc (5 over 70 degrees; the thesis took 3).
+  int view_count = static_cast<int>(devices::sim::ViewArc{}.azimuths_deg.size());
   double distance_m = 0.7;          ///< camera to the look-at point
   double elevation_deg = 40.0;      ///< above the horizontal
   int settle_ms = 200;              ///< wait at each view before capturing

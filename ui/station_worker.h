@@ -55,7 +55,7 @@ class StationWorker : public QObject {
   void connectArm(const QString& host, quint16 port, int override_percent = 10);
   /// Servo off, release and close; emits armDisconnected().
   void disconnectArm();
-  /// Moves the arm through the default three views around the plant of `request`, records
+  /// Moves the arm through the planned views around the plant of `request`, records
   /// a session and emits scanFinished(). A stop or cancel during the scan keeps the views
   /// recorded so far in `<id>.partial` (never a session.json), as the sequencer does.
   void scan(const ScanRequest& request);

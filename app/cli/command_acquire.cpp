@@ -35,7 +35,7 @@ constexpr const char* kUsage =
     "  --tof replay     plays back the views of --replay SESSION instead\n"
     "  --plant-id ID    names the session (default SIM-<seed>)\n"
     "  --out DIR        where the session folder goes (default: sessions)\n"
-    "  --views N        views on the arc, spread over -35..35 deg (default 3)\n"
+    "  --views N        views on the arc, spread over -35..35 deg (default 5)\n"
     "  --distance M     camera to plant, metres (default 0.7)\n"
     "  --elevation DEG  view elevation above the horizontal (default 40)\n"
     "  --seed S         simulated plant (default 1); --stage V its growth stage (default from S)\n"
@@ -75,7 +75,7 @@ int acquireFromCommandLine(int argc, char** argv, const char* command, std::file
   const bool plan_only = args->has("plan-only");
   if (!args->has("arm") && !plan_only)
     return bad("--arm HOST:PORT is required (e.g. 127.0.0.1:10001 for melfa-sim)");
-  auto views = args->integer("views", 3, 1, 12);
+  auto views = args->integer("views", static_cast<long long>(sim::ViewArc{}.azimuths_deg.size()), 1, 12);
   auto seed = args->integer("seed", 1, 0, (1LL << 62));
   auto override_pct = args->integer("override", 10, 1, 100);
   auto settle_ms = args->integer("settle-ms", 200, 0, 60000);

@@ -21,6 +21,28 @@ core::Error frameError(const core::LeafTraits& leaf, const std::string& what) {
                          "Leaf " + std::to_string(leaf.index) + ": no centre frame, " + what);
 }
 
+/// The whorl leaf stands upright, rolled: the pipeline gives it a level normal facing the
+/// broad side of the roll (surfaceNormal in core/plant_traits_measure.cpp), which may face
+/// away from the arm. That side is kept when it lies within 45 deg of the level direction from
+/// the centre to the viewpoint (the pose search tilts up to 40 deg more); else, or without a
+/// normal, the whorl is imaged from the viewpoint's side, where the cameras saw it. Empty
+/// without a viewpoint or when the viewpoint is straight above or below.
+std::optional<Eigen::Vector3d> whorlFacing(const Eigen::Vector3d& centre,
+                                           const std::optional<Eigen::Vector3d>& viewpoint,
+                                           const std::optional<Eigen::Vector3d>& face) {
+  if (!viewpoint) return std::nullopt;
+  Eigen::Vector3d d = *viewpoint - centre;
+  d.z() = 0;
+  if (d.norm() < 1e-6) return std::nullopt;
+  d.normalize();
+  if (face && face->allFinite() && face->norm() > 1e-12) {
+    Eigen::Vector3d f = face->normalized();
+    if (f.dot(d) < 0) f = -f;
+    if (f.dot(d) >= std::cos(45.0 * M_PI / 180.0)) return f;
+  }
+  return d;
+}
+
 }  // namespace
 
 Eigen::Vector3d polylineMidpoint(const std::vector<Eigen::Vector3d>& p) {
@@ -53,17 +75,19 @@ core::Result<LeafTargetFrame> leafTargetFrame(const core::LeafTraits& leaf,
   const Eigen::Vector3d chord = last - first;
   if (!chord.allFinite() || chord.squaredNorm() <= 0)
     return frameError(leaf, "its skeleton starts and ends at the same point.");
-  if (!leaf.center_normal_base)
+  const Eigen::Vector3d mid =
+      leaf.whorl ? polylineMidpoint(s)
+                 : leafCentreOnSkeleton(s, options.base_overshoot_m, options.tip_shortfall_m);
+  const std::optional<Eigen::Vector3d> whorl_face =
+      leaf.whorl ? whorlFacing(mid, options.viewpoint_base, leaf.center_normal_base) : std::nullopt;
+  if (!whorl_face && !leaf.center_normal_base)
     return frameError(leaf, "the surface normal at the centre is missing; estimate normals "
                             "on the leaf points first.");
-  Eigen::Vector3d n = *leaf.center_normal_base;
+  Eigen::Vector3d n = whorl_face ? *whorl_face : *leaf.center_normal_base;
   if (!n.allFinite() || n.norm() < 1e-12)
     return frameError(leaf, "the surface normal at the centre is zero or not finite.");
   n.normalize();
 
-  const Eigen::Vector3d mid =
-      leaf.whorl ? polylineMidpoint(s)
-                 : leafCentreOnSkeleton(s, options.base_overshoot_m, options.tip_shortfall_m);
   // Towards the cameras: the upper side, or the given viewpoint.
   const Eigen::Vector3d toward =
       options.viewpoint_base ? Eigen::Vector3d(*options.viewpoint_base - mid)

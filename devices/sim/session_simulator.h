@@ -35,7 +35,11 @@ struct ViewArc {
   /// Above the horizontal. With the SR4000's 34.6 degree vertical field of view at 0.7 m this
   /// and the look-at height frame the soil at the stem base up to about 0.5 m above it.
   double elevation_deg = 40.0;
-  std::vector<double> azimuths_deg{-35.0, 0.0, 35.0};  ///< right, middle, left, seen from the arm
+  /// Right to left, seen from the arm, over the thesis's 70 degrees. The thesis took 3
+  /// views; 5 see the narrow lower blades and the second leaf of a V2 seedling from more
+  /// angles (bench-pipeline --plants 320, robust method: leaf count exact 87.2 -> 90.0 %,
+  /// held-out seed 20000 89.7 -> 92.2 %) for the same arm travel.
+  std::vector<double> azimuths_deg{-35.0, -17.5, 0.0, 17.5, 35.0};
   double look_at_height_m = 0.27;  ///< above the soil surface
 };
 

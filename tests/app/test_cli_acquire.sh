@@ -14,7 +14,7 @@ start_sim
 session=$(cat "$tmp/acq.txt")
 [ "$session" = "$tmp/s/2026-12-14T10-00-00Z_A1" ] || fail "acquire printed '$session'"
 [ -s "$session/session.json" ] || fail "no session.json"
-[ "$(ls "$session/views" | wc -l)" -eq 3 ] || fail "expected 3 views"
+[ "$(ls "$session/views" | wc -l)" -eq 5 ] || fail "expected 5 views (the default plan)"
 "$cli" process "$session" > /dev/null || fail "the acquired session does not process"
 [ -s "$session/results/traits.json" ] || fail "no traits.json"
 
@@ -25,7 +25,7 @@ set +e
   --created 2026-12-14T10:00:00Z > /dev/null 2> "$tmp/err.txt"; code=$?
 set -e
 [ "$code" -eq 1 ] || fail "an alarm should exit 1, got $code"
-grep -q "View 2 of 3" "$tmp/err.txt" || fail "the failed view is not named: $(cat "$tmp/err.txt")"
+grep -q "View 2 of 5" "$tmp/err.txt" || fail "the failed view is not named: $(cat "$tmp/err.txt")"
 partial="$tmp/f/2026-12-14T10-00-00Z_B2.partial"
 [ -s "$partial/incomplete.json" ] || fail "no incomplete.json in $partial"
 [ ! -e "$partial/session.json" ] || fail "a failed acquisition left a session.json"

@@ -209,6 +209,36 @@ TEST(PlantTraitsMeasure, SilhouetteDiameterOfACylinderSeenByOneCamera) {
   EXPECT_EQ(t.stem_diameter_m, t.stem_diameter_silhouette_m) << "the default method";
 }
 
+TEST(PlantTraitsMeasure, RolledWhorlHasALevelNormalFacingItsBroadSide) {
+  // The seedling with its whorl rolled: above the top collar a strip wound three quarters
+  // round a 4 mm tube (-45..225 deg about +x, open towards -y), rising 100 mm. No flat
+  // patch: round its centre the points spread 0.55 times as much along y as along x, which
+  // the flat-patch bound (0.5) refuses. Its broad side faces +-y.
+  Seedling s = seedling();
+  std::vector<Eigen::Vector3f> kept;
+  for (const auto& p : s.points) {
+    if (p.z() <= kTopCollar + 0.002) kept.push_back(p);
+  }
+  for (int k = 0; k <= 100; ++k) {
+    const double z = kTopCollar + 0.003 + 0.001 * k;
+    for (int a = 0; a <= 27; ++a) {
+      const double theta = kPiTest * (-0.25 + 1.5 * a / 27);
+      kept.emplace_back(static_cast<float>(0.8 + 0.004 * std::cos(theta)),
+                        static_cast<float>(0.004 * std::sin(theta)), static_cast<float>(z));
+    }
+  }
+  MergedCloud cloud;
+  cloud.points_base = kept;
+  const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+  const PlantTraits t = measurePlantTraits(cloud, seg, {}, analyticTraits());
+  ASSERT_FALSE(t.leaves.empty());
+  const LeafTraits& whorl = t.leaves.back();
+  ASSERT_TRUE(whorl.whorl);
+  ASSERT_TRUE(whorl.center_normal_base) << "a rolled whorl still has a side to image";
+  EXPECT_DOUBLE_EQ(whorl.center_normal_base->z(), 0.0);
+  EXPECT_GT(std::abs(whorl.center_normal_base->y()), 0.95);
+}
+
 TEST(PlantTraitsMeasure, MissingStemGivesNullsWithReasons) {
   const auto pts = fx::ribbonLeaf(Eigen::Vector3d(0.8, 0, 0.2), 0.0, 0.0, 0.0, 0.12, 0.02, 0.003);
   MergedCloud cloud;

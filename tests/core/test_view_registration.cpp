@@ -205,9 +205,11 @@ TEST(ViewRegistration, SimulatedPerturbedViewIsPulledBack) {
   double before_sum = 0, after_sum = 0;
   int accepted = 0;
   for (int k = 0; k < 8; ++k) {
-    const testing::SimCase c =
-        testing::simulateCase(testing::simParams(static_cast<devices::sim::GrowthStage>(2 + k % 4)),
-                              6000 + k, dir.path());
+    // The thesis's three views, so that view 1 is the middle one and views 0 and 2 its sides.
+    devices::sim::SimulatedSessionParams params =
+        testing::simParams(static_cast<devices::sim::GrowthStage>(2 + k % 4));
+    params.views.azimuths_deg = {-35, 0, 35};
+    const testing::SimCase c = testing::simulateCase(params, 6000 + k, dir.path());
     const LoadedSession filtered =
         testing::filterViews(c.session, [](const Cloud& v) { return removeFlyingPixels(v).cloud; });
     const Workspace& ws = c.session.manifest.workspace;

@@ -49,7 +49,7 @@ StationSettings everyFieldChanged() {
   s.sessions_folder = QStringLiteral("/data/sessions");
   s.trait_database = QStringLiteral("/data/traits.sqlite");
   s.calibration_file = QStringLiteral("/data/calibration.json");
-  s.view_count = 5;
+  s.view_count = 7;
   s.distance_m = 0.85;
   s.elevation_deg = 27.5;
   s.settle_ms = 450;
@@ -120,7 +120,7 @@ TEST(StationSettings, EmptyFileGivesTheDocumentedDefaults) {
   const StationSettings s = loadStationSettings(*ini.open(), &warnings);
   EXPECT_TRUE(warnings.isEmpty()) << warnings.join('\n').toStdString();
   // The values the brief and the CLI document: melfa-sim on this machine, sim cameras,
-  // the thesis's three views at 0.7 m and 40 degrees, 200 ms settle, 10 % override.
+  // five views (the thesis took three) at 0.7 m and 40 degrees, 200 ms settle, 10 % override.
   EXPECT_EQ(s.arm_backend, QStringLiteral("tcp"));
   EXPECT_EQ(s.arm_host, QStringLiteral("127.0.0.1"));
   EXPECT_EQ(s.arm_port, 10001);
@@ -132,7 +132,7 @@ TEST(StationSettings, EmptyFileGivesTheDocumentedDefaults) {
   EXPECT_TRUE(s.sessions_folder.isEmpty());
   EXPECT_TRUE(s.trait_database.isEmpty());
   EXPECT_TRUE(s.calibration_file.isEmpty());
-  EXPECT_EQ(s.view_count, 3);
+  EXPECT_EQ(s.view_count, 5);
   EXPECT_DOUBLE_EQ(s.distance_m, 0.7);
   EXPECT_DOUBLE_EQ(s.elevation_deg, 40.0);
   EXPECT_EQ(s.settle_ms, 200);
@@ -193,7 +193,7 @@ TEST(StationSettings, KeysAreTheDocumentedNames) {
   EXPECT_EQ(store->value("devices/tof_backend").toString(), QStringLiteral("replay"));
   EXPECT_EQ(store->value("devices/dslr_backend").toString(), QStringLiteral("gphoto2"));
   EXPECT_EQ(store->value("calibration/file").toString(), QStringLiteral("/data/calibration.json"));
-  EXPECT_EQ(store->value("view_plan/views").toInt(), 5);
+  EXPECT_EQ(store->value("view_plan/views").toInt(), 7);
   EXPECT_EQ(store->value("view_plan/speed_override_percent").toInt(), 25);
   EXPECT_EQ(store->value("pipeline/statistical_outliers/k").toInt(), 17);
   EXPECT_EQ(store->value("pipeline/segmentation/method").toString(), QStringLiteral("thesis"));
@@ -444,7 +444,7 @@ TEST(StationSettings, PipelineChangedLooksAtThePipelineOnly) {
   const StationSettings a;
   StationSettings b;
   b.arm_host = QStringLiteral("10.0.0.1");
-  b.view_count = 5;
+  b.view_count = 7;
   EXPECT_FALSE(pipelineChanged(a, b));
   b.pipeline.crop.wall_margin_m += 0.001;  // a field the dialog has no widget for
   EXPECT_TRUE(pipelineChanged(a, b));

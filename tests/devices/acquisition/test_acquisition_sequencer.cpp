@@ -38,6 +38,13 @@ const SimulatedStationWorld& world() {
   return w;
 }
 
+/// The thesis's three views (-35, 0, 35 deg): the tests below count and name them.
+sim::ViewArc thesisArc() {
+  sim::ViewArc arc;
+  arc.azimuths_deg = {-35, 0, 35};
+  return arc;
+}
+
 /// A simulated station: melfa-sim, a client with the station's safety, a camera that
 /// renders from the simulator's own pose and remembers each pose it rendered from.
 struct Station {
@@ -68,7 +75,7 @@ struct Station {
         to);
     request.plant.id = "P1";
     request.station = config;
-    request.plan = planViews(config, sim::ViewArc{}, server->joints());
+    request.plan = planViews(config, thesisArc(), server->joints());
     request.arm_info["address"] = "127.0.0.1:" + std::to_string(server->port());
     request.truth = world().plant.truth;
     request.created_utc = kCreated;

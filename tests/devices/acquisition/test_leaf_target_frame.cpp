@@ -136,6 +136,35 @@ TEST(LeafTargetFrame, NormalTurnsTowardsAGivenViewpoint) {
   EXPECT_NEAR(f->T_base_leaf.linear().determinant(), 1.0, 1e-12);
 }
 
+TEST(LeafTargetFrame, RolledWhorlFacesTheViewpointSideOnItsBroadSideWhenThatFacesIt) {
+  // An upright whorl leaf in front of the arm (the viewpoint above the arm base, at -x).
+  core::LeafTraits whorl;
+  whorl.index = 5;
+  whorl.whorl = true;
+  for (int i = 0; i <= 10; ++i) whorl.skeleton_base.push_back({0.8, 0.0, -0.2 + 0.015 * i});
+  LeafFrameOptions o;
+  o.viewpoint_base = Eigen::Vector3d(0, 0, 0.6);
+  const Eigen::Vector3d arm_side(-1, 0, 0);
+  // Its broad side 30 deg from the arm's direction (given pointing away): kept, turned to the arm.
+  whorl.center_normal_base = Eigen::Vector3d(std::cos(kPi / 6), -std::sin(kPi / 6), 0);
+  auto f = leafTargetFrame(whorl, o);
+  ASSERT_TRUE(f) << f.error().message;
+  expectNear(f->normal(), -*whorl.center_normal_base, 1e-12);
+  // 80 deg off: the camera could not reach round to it; the arm's side instead.
+  whorl.center_normal_base = Eigen::Vector3d(std::cos(kPi * 80 / 180), std::sin(kPi * 80 / 180), 0);
+  f = leafTargetFrame(whorl, o);
+  ASSERT_TRUE(f) << f.error().message;
+  expectNear(f->normal(), arm_side, 1e-12);
+  // No normal measured (too few points at the centre): the arm's side.
+  whorl.center_normal_base.reset();
+  f = leafTargetFrame(whorl, o);
+  ASSERT_TRUE(f) << f.error().message;
+  expectNear(f->normal(), arm_side, 1e-12);
+  EXPECT_NEAR(f->T_base_leaf.linear().col(0).z(), 0, 1e-12);  // image x across the roll, level
+  // Without a viewpoint there is no side to face.
+  EXPECT_FALSE(leafTargetFrame(whorl));
+}
+
 TEST(LeafTargetFrame, BadInputIsAnErrorNamingTheLeaf) {
   core::LeafTraits two = analyticLeaf(0.03, kNormal);
   two.skeleton_base.resize(2);

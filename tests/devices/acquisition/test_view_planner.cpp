@@ -18,8 +18,10 @@ JointVector powerUpJoints() {
   return MelfaSimOptions{}.start_joints;
 }
 
+/// The thesis's three views (-35, 0, 35 deg) at a distance and elevation.
 sim::ViewArc arcAt(double distance_m, double elevation_deg) {
   sim::ViewArc arc;
+  arc.azimuths_deg = {-35, 0, 35};
   arc.distance_m = distance_m;
   arc.elevation_deg = elevation_deg;
   return arc;
@@ -34,9 +36,9 @@ TEST(SpreadAzimuths, EvenlyOverTheSpanWithOneStraightOn) {
 
 TEST(ViewPlanner, DefaultPlanOfTheSimulatedStationIsReachable) {
   const StationConfig station = simulatedStationConfig();
-  const sim::ViewArc arc;  // 0.7 m, 40 deg, -35 / 0 / 35
+  const sim::ViewArc arc;  // 0.7 m, 40 deg, -35 / -17.5 / 0 / 17.5 / 35
   const ViewPlan plan = planViews(station, arc, powerUpJoints());
-  ASSERT_EQ(plan.views.size(), 3u);
+  ASSERT_EQ(plan.views.size(), 5u);
   EXPECT_TRUE(plan.allReachable()) << plan.problems();
   const Eigen::Vector3d look_at =
       station.plant_base_base + Eigen::Vector3d(0, 0, arc.look_at_height_m);

@@ -49,7 +49,7 @@ TEST(SessionSimulator, WritesACompleteLoadableSession) {
   EXPECT_EQ(dir->filename(), "2026-12-14T10-03-22Z_SIM-11");  // id from the creation time and plant
   auto session = core::loadSession(*dir);
   ASSERT_TRUE(session.ok()) << session.error().message;
-  ASSERT_EQ(session->views.size(), 3u);  // right, middle, left
+  ASSERT_EQ(session->views.size(), 5u);  // right to left
   EXPECT_EQ(session->manifest.plant.id, "SIM-11");
   for (const core::Cloud& view : session->views) {
     EXPECT_EQ(view.width, 176u);
@@ -171,7 +171,7 @@ TEST(ViewArc, CamerasLookAtTheTargetFromTheGivenDistance) {
   const Eigen::Vector3d target(0.8, 0.0, 0.4);
   ViewArc arc;
   const auto poses = planViewArc(target, arc);
-  ASSERT_EQ(poses.size(), 3u);
+  ASSERT_EQ(poses.size(), arc.azimuths_deg.size());
   for (const core::Pose& T_base_tof : poses) {
     EXPECT_NEAR((T_base_tof.translation() - target).norm(), arc.distance_m, 1e-12);
     // The target lies on the optical axis: at (0, 0, distance) in the camera frame.

@@ -23,8 +23,10 @@ TEST(ReplayTofCamera, PlaysTheViewsInOrderThenSaysItIsDone) {
   ReplayTofCamera camera(*dir);
   EXPECT_FALSE(camera.capture().ok());  // not open yet
   ASSERT_TRUE(camera.open().ok());
-  EXPECT_EQ(camera.remaining(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
+  const std::size_t views = recorded->views.size();
+  ASSERT_GE(views, 2u);
+  EXPECT_EQ(camera.remaining(), views);
+  for (std::size_t i = 0; i < views; ++i) {
     auto frame = camera.capture();
     ASSERT_TRUE(frame.ok()) << frame.error().message;
     ASSERT_EQ(frame->cloud.size(), recorded->views[i].size());
@@ -40,7 +42,7 @@ TEST(ReplayTofCamera, PlaysTheViewsInOrderThenSaysItIsDone) {
   auto done = camera.capture();
   ASSERT_FALSE(done.ok());
   EXPECT_EQ(done.error().code, core::ErrorCode::NotFound);
-  EXPECT_NE(done.error().message.find("all 3 views"), std::string::npos);
+  EXPECT_NE(done.error().message.find("all " + std::to_string(views) + " views"), std::string::npos);
   EXPECT_EQ(camera.deviceInfo().at("backend"), "replay");
 }
 
