@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
     core::NullProgress progress;
     request.created_utc = "2026-12-14T10:00:00Z";  // ids differ by plant id
     const AcquisitionResult r = acquireSession(arm, camera, request, out, options, progress);
-    const std::string problem = checkOutcome(r, out, "2026-12-14T10-00-00Z_" + request.plant.id, request.plan.views.size());
+    const std::string problem = checkOutcome(r, out, "2026-12-14T10-00-00Z_" + request.plant.id,
+                                             request.plan.views.size());
     if (!problem.empty()) {
       ++violations;
       std::fprintf(stderr, "cycle %d: LOST OR CORRUPTED: %s\n", c, problem.c_str());

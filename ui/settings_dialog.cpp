@@ -301,9 +301,10 @@ QWidget* SettingsDialog::buildViewPlanTab() {
   layout->addLayout(form);
   layout->addWidget(
       noteLabel(tr("The views are spread evenly over 70° around the plant, seen from the arm "
-                   "(the thesis took three, at -35°, 0° and 35°; five measure leaves better). The distance is from the "
-                   "camera to a point 0.27 m above the soil. Every view and the path to it is "
-                   "checked against the keep-out around the plant before the arm moves. "
+                   "(the thesis took three, at -35°, 0° and 35°; five measure leaves better). "
+                   "The distance is from the camera to a point 0.27 m above the soil. Every "
+                   "view and the path to it is checked against the keep-out around the plant "
+                   "before the arm moves. "
                    "The speed override is limited to 30 % by the station's safety settings."),
                 page));
   layout->addStretch(1);

@@ -75,7 +75,8 @@ int acquireFromCommandLine(int argc, char** argv, const char* command, std::file
   const bool plan_only = args->has("plan-only");
   if (!args->has("arm") && !plan_only)
     return bad("--arm HOST:PORT is required (e.g. 127.0.0.1:10001 for melfa-sim)");
-  auto views = args->integer("views", static_cast<long long>(sim::ViewArc{}.azimuths_deg.size()), 1, 12);
+  const auto default_views = static_cast<long long>(sim::ViewArc{}.azimuths_deg.size());
+  auto views = args->integer("views", default_views, 1, 12);
   auto seed = args->integer("seed", 1, 0, (1LL << 62));
   auto override_pct = args->integer("override", 10, 1, 100);
   auto settle_ms = args->integer("settle-ms", 200, 0, 60000);

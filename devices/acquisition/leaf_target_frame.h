@@ -65,9 +65,9 @@ Eigen::Vector3d leafCentreOnSkeleton(const std::vector<Eigen::Vector3d>& skeleto
 /// product the third axis. The normal is used as given (the pipeline estimates it at the
 /// plain midpoint, a few mm away), except for the rolled whorl leaf with a viewpoint: its
 /// level normal when that lies within 45 deg of the level direction from its centre to the
-/// viewpoint, else (or when it has none) that direction. InvalidInput when the skeleton has fewer than 3 points or
-/// zero length, or the normal is missing, not finite, zero, or parallel to the
-/// triangle normal.
+/// viewpoint, else (or when it has none) that direction. InvalidInput when the skeleton has
+/// fewer than 3 points or zero length, or the normal is missing, not finite, zero, or
+/// parallel to the triangle normal.
 core::Result<LeafTargetFrame> leafTargetFrame(const core::LeafTraits& leaf,
                                               const LeafFrameOptions& options = {});
 

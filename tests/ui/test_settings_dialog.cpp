@@ -39,7 +39,7 @@ StationSettings someSettings() {
   s.sessions_folder = QStringLiteral("/data/sessions");
   s.trait_database = QStringLiteral("/data/traits.sqlite");
   s.calibration_file = QStringLiteral("/data/calibration.json");
-  s.view_count = 5;
+  s.view_count = 4;
   s.distance_m = 0.85;
   s.elevation_deg = 27.5;
   s.settle_ms = 450;
@@ -77,7 +77,7 @@ TEST_F(SettingsDialogTest, WidgetsShowTheSettings) {
   EXPECT_EQ(dialog.sessionsFolderEdit()->text(), s.sessions_folder);
   EXPECT_EQ(dialog.traitDatabaseEdit()->text(), s.trait_database);
   EXPECT_EQ(dialog.calibrationFileEdit()->text(), s.calibration_file);
-  EXPECT_EQ(dialog.viewCountSpin()->value(), 5);
+  EXPECT_EQ(dialog.viewCountSpin()->value(), 4);
   EXPECT_DOUBLE_EQ(dialog.distanceSpin()->value(), 0.85);
   EXPECT_DOUBLE_EQ(dialog.elevationSpin()->value(), 27.5);
   EXPECT_EQ(dialog.settleSpin()->value(), 450);
@@ -91,7 +91,7 @@ TEST_F(SettingsDialogTest, WidgetsShowTheSettings) {
   EXPECT_TRUE(dialog.icpCheck()->isChecked());
   EXPECT_DOUBLE_EQ(dialog.clusterToleranceSpin()->value(), 12.0);  // shown in millimetres
   // Five views over 70 degrees are 17.5 degrees apart.
-  EXPECT_EQ(dialog.azimuthsLabel()->text(), QStringLiteral("-35.0, -17.5, 0.0, 17.5, 35.0 °"));
+  EXPECT_EQ(dialog.azimuthsLabel()->text(), QStringLiteral("-35.0, -11.7, 11.7, 35.0 °"));
   // A missing calibration file says so where the calibration in force would be.
   EXPECT_TRUE(dialog.calibrationSummaryLabel()->text().contains("calibration.json"));
 }

@@ -42,7 +42,8 @@ TEST(ReplayTofCamera, PlaysTheViewsInOrderThenSaysItIsDone) {
   auto done = camera.capture();
   ASSERT_FALSE(done.ok());
   EXPECT_EQ(done.error().code, core::ErrorCode::NotFound);
-  EXPECT_NE(done.error().message.find("all " + std::to_string(views) + " views"), std::string::npos);
+  EXPECT_NE(done.error().message.find("all " + std::to_string(views) + " views"),
+            std::string::npos);
   EXPECT_EQ(camera.deviceInfo().at("backend"), "replay");
 }
 
