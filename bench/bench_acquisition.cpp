@@ -119,12 +119,13 @@ int main(int argc, char** argv) {
   SequencerOptions options;
   options.settle = std::chrono::milliseconds(0);
   int failures = 0, violations = 0, recovered = 0;
+  const sim::ViewArc arc;  // the default plan
   for (int c = 0; c < cycles; ++c) {
     const JointVector start = server.joints();
     AcquisitionRequest request;
     request.plant.id = "B" + std::to_string(c);
     request.station = station;
-    request.plan = planViewsNearestFirst(station, sim::ViewArc{}, start);
+    request.plan = planViewsNearestFirst(station, arc, start);
     core::NullProgress progress;
     request.created_utc = "2026-12-14T10:00:00Z";  // ids differ by plant id
     const AcquisitionResult r = acquireSession(arm, camera, request, out, options, progress);
@@ -166,7 +167,7 @@ int main(int argc, char** argv) {
   std::printf(
       "bench-acquisition: %d acquisitions x %zu views, melfa-sim time scale %.1f, override %d %%, "
       "random fault probability %.3f per command\n",
-      cycles, sim::ViewArc{}.azimuths_deg.size(), time_scale, co.override_percent, fault_p);
+      cycles, arc.azimuths_deg.size(), time_scale, co.override_percent, fault_p);
   std::printf("  %-34s %9s %9s %9s\n", "per view", "median", "p90", "max");
   row("moveTo (wall)", move);
   row("simulated motion time (real)", motion);

@@ -84,12 +84,15 @@ WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::ve
   std::vector<double> w(bins, 0.0);
   for (int b = 0; b < bins; ++b) {
     if (offsets[b].size() < 3) continue;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& o : offsets[b]) cov += o * o.transpose();
-    Eigen::Vector3d across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
     const Eigen::Vector3d tangent = pointAtArc(skel, (b + 1) * slice) - pointAtArc(skel, b * slice);
-    const Eigen::Vector3d level = tangent.cross(Eigen::Vector3d::UnitZ());
-    if (level.norm() > std::cos(kMaxLevelAcrossElevation) * tangent.norm()) across = level.normalized();
+    Eigen::Vector3d across = tangent.cross(Eigen::Vector3d::UnitZ());
+    if (across.norm() > std::cos(kMaxLevelAcrossElevation) * tangent.norm()) {
+      across.normalize();
+    } else {  // too steep for "level": the points' main lateral direction
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const auto& o : offsets[b]) cov += o * o.transpose();
+      across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+    }
     std::vector<double> u;
     for (const auto& o : offsets[b]) u.push_back(o.dot(across));
     std::sort(u.begin(), u.end());

@@ -28,17 +28,19 @@ struct Seedling {
   std::vector<Eigen::Vector3d> low_midrib, top_midrib, whorl_midrib;
 };
 
+/// The point of the stem's surface at azimuth az and height z.
+Eigen::Vector3d stemSurface(double az, double z) {
+  return Eigen::Vector3d(0.8 + kStemRadius * std::cos(az), kStemRadius * std::sin(az), z);
+}
+
 /// A stem cylinder (10 mm across) to the top collar at 100 mm, a 150 mm leaf at 30 mm, a
 /// 200 mm leaf at the top collar on the other side, a 120 mm whorl leaf above it.
 Seedling seedling() {
   Seedling s;
   s.points = fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
-  const auto surface = [](double az, double z) {
-    return Eigen::Vector3d(0.8 + kStemRadius * std::cos(az), kStemRadius * std::sin(az), z);
-  };
-  fx::append(s.points, fx::ribbonLeaf(surface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.015, 0.003, 0.001, &s.low_midrib));
-  fx::append(s.points, fx::ribbonLeaf(surface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001,
-                                      &s.top_midrib));
+  fx::append(s.points, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.015, 0.003, 0.001, &s.low_midrib));
+  fx::append(s.points, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003,
+                                      0.001, &s.top_midrib));
   fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, 1.5, 1.3, 0.12,
                                       0.006, 0.003, 0.001, &s.whorl_midrib));
   return s;
@@ -121,18 +123,15 @@ TEST(PlantTraitsMeasure, AnalyticSeedling) {
 // its midrib, not along the noise: the points' main lateral direction would be the rays.
 TEST(PlantTraitsMeasure, NarrowBladeWidthIsNotTheRangeNoise) {
   Seedling s = seedling();
-  const auto surface = [](double az, double z) {
-    return Eigen::Vector3d(0.8 + kStemRadius * std::cos(az), kStemRadius * std::sin(az), z);
-  };
   // The low leaf replaced by a 6 mm one pointing away from a camera that looks down at 40 deg.
   s.points = fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
-  auto narrow = fx::ribbonLeaf(surface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.006, 0.0015);
+  auto narrow = fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.006, 0.0015);
   const Eigen::Vector3f ray = Eigen::Vector3f(std::cos(0.7f), 0.0f, -std::sin(0.7f));
   std::mt19937 rng(7);
   std::normal_distribution<float> range_noise(0.0f, 0.003f);
   for (auto& p : narrow) p += range_noise(rng) * ray;
   fx::append(s.points, narrow);
-  fx::append(s.points, fx::ribbonLeaf(surface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001));
+  fx::append(s.points, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001));
   fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, 1.5, 1.3, 0.12,
                                       0.006, 0.003, 0.001));
   MergedCloud cloud;
