@@ -330,6 +330,17 @@ void benchGlcm() {
       "GLCM + 13 Haralick features, 512 x 512, 32 levels, 4 angles: %.2f ms per window (target <= "
       "2 ms)%s\n",
       ours, sink > 0 ? "" : " ");
+  // The floor of one counting pass on this machine: one increment per pixel into an
+  // L1-resident 8-bit table, codes precomputed (computeGlcm makes two such passes).
+  std::vector<std::uint16_t> codes(static_cast<std::size_t>(n) * n);
+  for (auto& c : codes) c = static_cast<std::uint16_t>(rng.uniform(0, 33 * 33 * 33 - 1));
+  std::vector<std::uint8_t> table(33 * 33 * 33);
+  const auto t1 = Clock::now();
+  for (int r = 0; r < reps; ++r) {
+    for (const std::uint16_t c : codes) ++table[c];
+  }
+  std::printf("  a bare histogram of %zu codes into a 33^3-byte table: %.3f ms (%d)\n",
+              codes.size(), msSince(t1) / reps, table[7]);
   if (!testing::skimageAvailable()) {
     std::printf("  scikit-image not installed (apt-get install python3-skimage): no ratio\n");
     return;

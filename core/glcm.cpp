@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/glcm.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 namespace phenoarm::core {
@@ -12,6 +15,116 @@ namespace {
 // scikit-image looks one row down at 30 deg where lround would give 0.
 int roundLikeScikitImage(double r) {
   return static_cast<int>(r > 0.0 ? r + 0.5 : r - 0.5);
+}
+
+struct Offset {
+  int dr = 0, dc = 0;
+};
+
+// The level image inside a border of one extra level, L ("no pixel"), which also replaces
+// every pixel outside the mask. Every pixel then has each neighbour, and a pair counts exactly
+// when neither of its levels is L: no edge or mask tests in the counting loop. 8-bit levels
+// unless L = 256 leaves no 8-bit value for "no pixel".
+template <typename Level>
+struct PaddedLevels {
+  std::vector<Level> levels;
+  std::ptrdiff_t stride = 0;
+  std::size_t first = 0;  ///< index of image pixel (0, 0)
+
+  PaddedLevels(const Image8& img, const Image8* mask, int pad_r, int pad_c, Level no_pixel)
+      : stride(img.width + 2 * pad_c) {
+    levels.assign(static_cast<std::size_t>(stride) * (img.height + 2 * pad_r), no_pixel);
+    first = static_cast<std::size_t>(pad_r * stride + pad_c);
+    for (int r = 0; r < img.height; ++r) {
+      const std::uint8_t* __restrict src = &img.pixels[static_cast<std::size_t>(r) * img.width];
+      Level* __restrict dst = &levels[first + static_cast<std::size_t>(r * stride)];
+      if (!mask) {
+        std::copy(src, src + img.width, dst);
+        continue;
+      }
+      const std::uint8_t* __restrict m = &mask->pixels[static_cast<std::size_t>(r) * img.width];
+      for (int c = 0; c < img.width; ++c) dst[c] = m[c] ? src[c] : no_pixel;
+    }
+  }
+};
+
+// Counts the pairs of one offset, or of two at once. Two at once take one increment per
+// pixel, in the joint histogram of (pixel, first neighbour, second neighbour), whose two
+// marginals are the two matrices: that halves the increments, the cost that bounds this
+// loop. 8-bit counters keep that table (33^3 bytes at 32 levels) in the L1 cache; a counter
+// that wraps is noted and adds 256 afterwards. `Code` holds a code (16 bits whenever the
+// table fits them: the compiler then vectorises the coding loop with 16-bit lanes).
+// Adds to `counts`: n_offsets matrices of L x L.
+template <typename Level, typename Code>
+void countPairs(const PaddedLevels<Level>& img, int rows, int cols, int L, const Offset* offsets,
+                std::size_t n_offsets, std::uint32_t* counts) {
+  const bool joint = n_offsets == 2;
+  const std::size_t B = static_cast<std::size_t>(L) + 1;  // the levels and "no pixel"
+  const std::size_t first_weight = joint ? B * B : B;
+  const std::ptrdiff_t off1 = offsets[0].dr * img.stride + offsets[0].dc;
+  const std::ptrdiff_t off2 = joint ? offsets[1].dr * img.stride + offsets[1].dc : 0;
+  const Code b = static_cast<Code>(B), w = static_cast<Code>(first_weight);
+  std::vector<std::uint8_t> table(first_weight * B, 0);
+  std::vector<Code> wrapped;
+  std::vector<Code> code_buffer(static_cast<std::size_t>(cols));
+  Code* __restrict code = code_buffer.data();
+  for (int r = 0; r < rows; ++r) {
+    const Level* __restrict x = &img.levels[img.first + static_cast<std::size_t>(r * img.stride)];
+    const Level* __restrict n1 = x + off1;
+    const Level* __restrict n2 = x + off2;
+    if (joint) {
+      for (int c = 0; c < cols; ++c) code[c] = static_cast<Code>(x[c] * w + n1[c] * b + n2[c]);
+    } else {
+      for (int c = 0; c < cols; ++c) code[c] = static_cast<Code>(x[c] * w + n1[c]);
+    }
+    for (int c = 0; c < cols; ++c) {
+      if (++table[code[c]] == 0) wrapped.push_back(code[c]);
+    }
+  }
+
+  // The marginals over levels 0..L-1: a pair with the "no pixel" level is no pair.
+  const std::size_t no_pixel = B - 1;
+  std::uint32_t* c1 = counts;
+  std::uint32_t* c2 = counts + static_cast<std::size_t>(L) * L;
+  for (std::size_t i = 0; i < no_pixel; ++i) {
+    if (!joint) {
+      for (std::size_t j = 0; j < no_pixel; ++j) c1[i * L + j] += table[i * B + j];
+      continue;
+    }
+    for (std::size_t j = 0; j < B; ++j) {
+      const std::uint8_t* by_k = &table[(i * B + j) * B];
+      std::uint32_t sum = by_k[no_pixel];
+      for (std::size_t k = 0; k < no_pixel; ++k) {
+        sum += by_k[k];
+        c2[i * L + k] += by_k[k];
+      }
+      if (j < no_pixel) c1[i * L + j] += sum;
+    }
+  }
+  for (const Code v : wrapped) {
+    const std::size_t i = v / first_weight, j = joint ? v / B % B : v % B, k = v % B;
+    if (i == no_pixel) continue;
+    if (j < no_pixel) c1[i * L + j] += 256;
+    if (joint && k < no_pixel) c2[i * L + k] += 256;
+  }
+}
+
+// All matrices, two offsets at a time while the joint table stays small (up to 39 levels).
+template <typename Level, typename Code>
+void countAllPairs(const Image8& img, const Image8* mask, int L, const std::vector<Offset>& offsets,
+                   std::uint32_t* counts) {
+  int pad_r = 0, pad_c = 0;
+  for (const Offset& o : offsets) {
+    pad_r = std::max(pad_r, std::abs(o.dr));
+    pad_c = std::max(pad_c, std::abs(o.dc));
+  }
+  const PaddedLevels<Level> padded(img, mask, pad_r, pad_c, static_cast<Level>(L));
+  const std::size_t group = L <= 39 ? 2 : 1;
+  const std::size_t LL = static_cast<std::size_t>(L) * L;
+  for (std::size_t i = 0; i < offsets.size(); i += group) {
+    countPairs<Level, Code>(padded, img.height, img.width, L, &offsets[i],
+                            std::min(group, offsets.size() - i), &counts[i * LL]);
+  }
 }
 
 }  // namespace
@@ -46,83 +159,51 @@ Result<Glcm> computeGlcm(const Image8& img, const GlcmParams& params, const Imag
   if (mask && (mask->width != img.width || mask->height != img.height || mask->channels != 1)) {
     return makeError(ErrorCode::InvalidInput, "GLCM mask must be 1 channel and the image's size.");
   }
-  for (auto v : img.pixels) {
-    if (v >= params.levels) {
-      return makeError(ErrorCode::InvalidInput,
-                       "GLCM level image holds " + std::to_string(v) + " but levels is " +
-                           std::to_string(params.levels) + "; quantise it first (quantiseGrey).");
-    }
+  const std::uint8_t top = *std::max_element(img.pixels.begin(), img.pixels.end());
+  if (top >= params.levels) {
+    return makeError(ErrorCode::InvalidInput,
+                     "GLCM level image holds " + std::to_string(top) + " but levels is " +
+                         std::to_string(params.levels) + "; quantise it first (quantiseGrey).");
   }
 
   Glcm g;
   g.levels = params.levels;
   g.distances = params.distances;
   g.angles_rad = params.angles_rad;
-  const std::size_t L = static_cast<std::size_t>(params.levels);
-  g.p.assign(g.distances.size() * g.angles_rad.size() * L * L, 0.0);
-  g.pairs.assign(g.distances.size() * g.angles_rad.size(), 0);
-
+  const int L = params.levels;
+  const std::size_t LL = static_cast<std::size_t>(L) * L;
+  std::vector<Offset> offsets;
+  for (int d : g.distances) {
+    for (double a : g.angles_rad)
+      offsets.push_back(
+          {roundLikeScikitImage(std::sin(a) * d), roundLikeScikitImage(std::cos(a) * d)});
+  }
   // Integer counts first: exact, and the same numbers scikit-image's uint32 loop produces.
-  // Four tables, one per pixel column mod 4, summed after the loop: neighbouring pixels of a
-  // smooth image hit the same bin, and one table would make each increment wait for the last.
-  constexpr std::size_t kTables = 4;
-  std::vector<std::uint32_t> tables(kTables * L * L);
-  std::vector<std::uint32_t> counts(L * L);
-  const int rows = img.height, cols = img.width;
-  for (std::size_t di = 0; di < g.distances.size(); ++di) {
-    for (std::size_t ai = 0; ai < g.angles_rad.size(); ++ai) {
-      const double a = g.angles_rad[ai];
-      const int d = g.distances[di];
-      const int dr = roundLikeScikitImage(std::sin(a) * d);
-      const int dc = roundLikeScikitImage(std::cos(a) * d);
-      std::fill(tables.begin(), tables.end(), 0u);
-      std::size_t pairs = 0;
-      const int r0 = std::max(0, -dr), r1 = std::min(rows, rows - dr);
-      const int c0 = std::max(0, -dc), c1 = std::min(cols, cols - dc);
-      for (int r = r0; r < r1; ++r) {
-        const std::uint8_t* row = &img.pixels[static_cast<std::size_t>(r) * cols];
-        const std::uint8_t* nrow = &img.pixels[static_cast<std::size_t>(r + dr) * cols];
-        const std::uint8_t* mrow =
-            mask ? &mask->pixels[static_cast<std::size_t>(r) * cols] : nullptr;
-        const std::uint8_t* nmrow =
-            mask ? &mask->pixels[static_cast<std::size_t>(r + dr) * cols] : nullptr;
-        const std::uint8_t* nrow_c = nrow + dc;
-        if (!mask) {
-          int c = c0;
-          for (; c + 3 < c1; c += 4) {
-            ++tables[0 * L * L + static_cast<std::size_t>(row[c]) * L + nrow_c[c]];
-            ++tables[1 * L * L + static_cast<std::size_t>(row[c + 1]) * L + nrow_c[c + 1]];
-            ++tables[2 * L * L + static_cast<std::size_t>(row[c + 2]) * L + nrow_c[c + 2]];
-            ++tables[3 * L * L + static_cast<std::size_t>(row[c + 3]) * L + nrow_c[c + 3]];
-          }
-          for (; c < c1; ++c) ++tables[static_cast<std::size_t>(row[c]) * L + nrow_c[c]];
-          pairs += static_cast<std::size_t>(std::max(0, c1 - c0));
-          continue;
-        }
-        for (int c = c0; c < c1; ++c) {
-          if (mrow[c] == 0 || nmrow[c + dc] == 0) continue;
-          ++tables[static_cast<std::size_t>(row[c]) * L + nrow_c[c]];
-          ++pairs;
-        }
+  std::vector<std::uint32_t> counts(offsets.size() * LL, 0);
+  if (L <= 255) {
+    countAllPairs<std::uint8_t, std::uint16_t>(img, mask, L, offsets, counts.data());
+  } else {
+    countAllPairs<std::uint16_t, std::uint32_t>(img, mask, L, offsets, counts.data());
+  }
+
+  g.p.assign(offsets.size() * LL, 0.0);
+  g.pairs.assign(offsets.size(), 0);
+  for (std::size_t m = 0; m < offsets.size(); ++m) {
+    const std::uint32_t* C = &counts[m * LL];
+    double* P = &g.p[m * LL];
+    std::size_t pairs = 0;
+    for (std::size_t k = 0; k < LL; ++k) pairs += C[k];
+    g.pairs[m] = pairs;
+    for (int i = 0; i < L; ++i) {
+      for (int j = 0; j < L; ++j) {
+        double v = C[static_cast<std::size_t>(i) * L + j];
+        if (params.symmetric) v += C[static_cast<std::size_t>(j) * L + i];
+        P[static_cast<std::size_t>(i) * L + j] = v;
       }
-      for (std::size_t k = 0; k < L * L; ++k)
-        counts[k] = tables[k] + tables[L * L + k] + tables[2 * L * L + k] + tables[3 * L * L + k];
-      g.pairs[di * g.angles_rad.size() + ai] = pairs;
-      double* P = &g.p[g.offset(di, ai)];
-      for (std::size_t i = 0; i < L; ++i) {
-        for (std::size_t j = 0; j < L; ++j) {
-          double v = counts[i * L + j];
-          if (params.symmetric) v += counts[j * L + i];
-          P[i * L + j] = v;
-        }
-      }
-      if (params.normalise) {
-        double sum = 0.0;
-        for (std::size_t k = 0; k < L * L; ++k) sum += P[k];
-        if (sum > 0.0) {
-          for (std::size_t k = 0; k < L * L; ++k) P[k] /= sum;
-        }
-      }
+    }
+    const double sum = static_cast<double>(params.symmetric ? 2 * pairs : pairs);
+    if (params.normalise && sum > 0.0) {
+      for (std::size_t k = 0; k < LL; ++k) P[k] /= sum;
     }
   }
   return g;

@@ -31,7 +31,72 @@ Image8 docstringImage() {
   return fromRows({{0, 0, 1, 1}, {0, 0, 1, 1}, {0, 2, 2, 2}, {2, 2, 3, 3}});
 }
 
+// Raw counts (not symmetric, not normalised) by the definition, one pixel at a time: the
+// reference for computeGlcm's joint-histogram counting.
+std::vector<double> countByDefinition(const Image8& img, const GlcmParams& p, const Image8* mask) {
+  const int L = p.levels;
+  std::vector<double> out;
+  for (int d : p.distances) {
+    for (double a : p.angles_rad) {
+      const double dr_raw = std::sin(a) * d, dc_raw = std::cos(a) * d;
+      const int dr = static_cast<int>(dr_raw > 0 ? dr_raw + 0.5 : dr_raw - 0.5);
+      const int dc = static_cast<int>(dc_raw > 0 ? dc_raw + 0.5 : dc_raw - 0.5);
+      std::vector<double> m(static_cast<std::size_t>(L) * L, 0.0);
+      for (int y = 0; y < img.height; ++y) {
+        for (int x = 0; x < img.width; ++x) {
+          const int ny = y + dr, nx = x + dc;
+          if (ny < 0 || ny >= img.height || nx < 0 || nx >= img.width) continue;
+          if (mask && (mask->at(x, y) == 0 || mask->at(nx, ny) == 0)) continue;
+          m[static_cast<std::size_t>(img.at(x, y)) * L + img.at(nx, ny)] += 1.0;
+        }
+      }
+      out.insert(out.end(), m.begin(), m.end());
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+// The counting pairs offsets into one joint histogram of 8-bit counters (up to 39 levels),
+// counts single offsets above that, and keeps 16-bit levels for 256: each path, with and
+// without a mask, with an odd number of offsets and offsets pointing up and left.
+TEST(Glcm, CountsEqualTheDefinitionOnEveryPath) {
+  for (int levels : {2, 5, 32, 39, 40, 255, 256}) {
+    const Image8 img = phenoarm::testing::randomLevels(23, 17, levels, 40 + levels);
+    Image8 mask = phenoarm::testing::randomLevels(23, 17, 3, 90 + levels);  // 1/3 masked out
+    GlcmParams p;
+    p.levels = levels;
+    p.distances = {1, 4};
+    p.angles_rad = {0.0, kPi / 4, kPi / 2, 3 * kPi / 4, -2 * kPi / 3};
+    p.symmetric = false;
+    p.normalise = false;
+    for (const Image8* m : std::vector<const Image8*>{nullptr, &mask}) {
+      auto g = computeGlcm(img, p, m);
+      ASSERT_TRUE(g.ok()) << g.error().message;
+      const auto expected = countByDefinition(img, p, m);
+      ASSERT_EQ(g->p.size(), expected.size());
+      for (std::size_t k = 0; k < expected.size(); ++k)
+        ASSERT_EQ(g->p[k], expected[k]) << "levels " << levels << " mask " << !!m << " entry " << k;
+    }
+  }
+}
+
+// A flat image puts every pair in one cell: far more than the 255 an 8-bit counter holds.
+TEST(Glcm, CountsPastTheEightBitCounters) {
+  Image8 img = Image8::zeros(300, 200, 1);
+  for (auto& v : img.pixels) v = 3;
+  img.at(0, 0) = 1;  // one other pair per direction, so the wrapped cell is not the only one
+  GlcmParams p;
+  p.levels = 8;
+  p.symmetric = false;
+  p.normalise = false;
+  auto g = computeGlcm(img, p);
+  ASSERT_TRUE(g.ok());
+  const auto expected = countByDefinition(img, p, nullptr);
+  for (std::size_t k = 0; k < expected.size(); ++k) ASSERT_EQ(g->p[k], expected[k]) << k;
+  EXPECT_EQ(g->at(0, 0, 3, 3), 299.0 * 200 - 1);  // 0 deg: every pair but (0,0)-(1,0)
+}
 
 TEST(Glcm, DocstringCountsWithoutSymmetry) {
   GlcmParams p;
