@@ -85,6 +85,34 @@ struct Summary {
   Counts healthy_leaf, healthy_plant_log;
 };
 
+/// The fallback for leaves too narrow for a texture window (core::diagnoseLeafColourOnly),
+/// on every held-out image: what a call from the whole-leaf colour features alone is worth.
+void reportLeafColourOnly(const core::DiagnosisModel& model, const std::vector<Shot>& shots) {
+  if (!model.params.leaf_colour_anomaly || model.params.colour_channel == core::ColourChannel::None)
+    return;
+  Counts image, plant, no_window;
+  std::map<int, std::vector<core::LeafDiagnosis>> by_plant;
+  std::map<int, bool> infected;
+  for (const Shot& s : shots) {
+    if (s.plant % 2 == 0) continue;
+    auto d = core::diagnoseLeafColourOnly(model, s.rgb);
+    if (!d) continue;
+    image.add(d->positive == s.infected);
+    if (!core::extractLeafTexture(s.rgb, model.params)) no_window.add(d->positive == s.infected);
+    d->texture = {};
+    by_plant[s.plant].push_back(std::move(*d));
+    infected[s.plant] = s.infected;
+  }
+  for (const auto& [p, leaves] : by_plant) {
+    auto call = core::diagnosePlant(model, leaves, core::PosteriorCombination::MeanLogProbability);
+    if (call) plant.add(call->positive == infected[p]);
+  }
+  std::printf(
+      "  whole-leaf colour only (the fallback without a window): per image %5.1f %% (n=%d), per "
+      "plant %5.1f %% (n=%d); on the images without a window %5.1f %% (n=%d)\n",
+      image.pct(), image.total, plant.pct(), plant.total, no_window.pct(), no_window.total);
+}
+
 Summary evaluate(const char* label, const std::vector<Shot>& shots,
                  const core::DiagnosisParams& params, int plants) {
   // Features once; train on even plants' windows.
@@ -238,6 +266,7 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
       "%.1f %% (%d of %d)\n",
       margin, band, band_misses, misses, confident ? 100.0 * confident_right / confident : 0.0,
       confident_right, confident);
+  reportLeafColourOnly(*model, shots);
   return {leaf_all, plant_l, leaf_sev, plant_sev_l, healthy_leaf, healthy_l};
 }
 

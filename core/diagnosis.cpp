@@ -173,8 +173,47 @@ std::size_t positiveIndex(const DiagnosisModel& model) {
 
 }  // namespace
 
+Result<LeafDiagnosis> diagnoseLeafColourOnly(const DiagnosisModel& model, const Image8& rgb) {
+  const DiagnosisParams& params = model.params;
+  const ColourChannel channel = params.colour_channel;
+  std::vector<std::size_t> columns;
+  if (params.leaf_colour_anomaly && channel != ColourChannel::None) {
+    const auto& names = model.classifier.feature_names;
+    for (const std::string& n : leafColourAnomalyNames(channel)) {
+      const auto it = std::find(names.begin(), names.end(), n);
+      if (it != names.end()) columns.push_back(static_cast<std::size_t>(it - names.begin()));
+    }
+  }
+  if (columns.empty() || columns.size() != leafColourAnomalyNames(channel).size()) {
+    return makeError(ErrorCode::InvalidInput,
+                     "The model has no whole-leaf colour features (train it with "
+                     "--leaf-features) to call a leaf without texture windows.");
+  }
+  auto seg = segmentLeafImage(rgb, params.segmentation);
+  if (!seg) return seg.error();
+  const std::vector<float> colour = computeColourChannel(rgb, channel);
+  auto values = leafColourAnomalyFeatures(colour, seg->mask, channel);
+  if (!values) return values.error();
+  std::vector<double> posterior = model.classifier.logPosteriorOver(columns, *values);
+  for (double& v : posterior) v = std::exp(v);
+  LeafDiagnosis out;
+  out.posterior = applyTemperature(posterior, model.temperature);
+  const std::size_t pos = positiveIndex(model);
+  out.p_positive = pos < out.posterior.size() ? out.posterior[pos] : 0.0;
+  out.positive = out.p_positive > 0.5;
+  out.leaf_colour_only = true;
+  out.texture.segmentation = std::move(seg.value());
+  out.texture.feature_names = model.classifier.feature_names;
+  return out;
+}
+
 Result<LeafDiagnosis> diagnoseLeaf(const DiagnosisModel& model, const Image8& rgb) {
   auto texture = extractLeafTexture(rgb, model.params);
+  if (!texture && texture.error().code == ErrorCode::NotFound) {
+    // No window fits (or no leaf at all, which the fallback finds too: the first error).
+    auto colour_only = diagnoseLeafColourOnly(model, rgb);
+    if (colour_only) return colour_only;
+  }
   if (!texture) return texture.error();
   if (texture->feature_names != model.classifier.feature_names) {
     return makeError(ErrorCode::InvalidInput,

@@ -143,13 +143,23 @@ struct DiagnosisModel {
 struct LeafDiagnosis {
   std::vector<double> posterior;  ///< per class of the model, windows combined, tempered
   std::vector<std::vector<double>> window_posteriors;  ///< as the classifier gives them
-  double p_positive = 0;  ///< posterior of the model's positive class
-  bool positive = false;  ///< p_positive > 0.5
+  double p_positive = 0;                               ///< posterior of the model's positive class
+  bool positive = false;                               ///< p_positive > 0.5
+  /// No texture window fits the leaf: the call is from the whole-leaf colour features alone
+  /// (window_posteriors and texture.windows are empty).
+  bool leaf_colour_only = false;
   LeafTexture texture;
 };
 
-/// Diagnoses one leaf image with `model`.
+/// Diagnoses one leaf image with `model`. A leaf too narrow for any texture window (a
+/// seedling's narrow or rolled leaf) is called from the model's whole-leaf colour features
+/// alone, the window features integrated out (GaussianNaiveBayes::logPosteriorOver), when the
+/// model has them; else it fails as extractLeafTexture does.
 Result<LeafDiagnosis> diagnoseLeaf(const DiagnosisModel& model, const Image8& rgb);
+
+/// That call from the whole-leaf colour features alone, whether or not windows fit (the
+/// benchmark measures it on every image). Fails with InvalidInput for a model without them.
+Result<LeafDiagnosis> diagnoseLeafColourOnly(const DiagnosisModel& model, const Image8& rgb);
 
 /// The per-plant call: the leaves' posteriors (all leaves of all sampling days, each
 /// weighted equally) combined by `rule`.

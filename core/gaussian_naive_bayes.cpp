@@ -16,11 +16,26 @@ std::vector<double> GaussianNaiveBayes::logPosterior(const std::vector<double>& 
   if (x.size() != feature_names.size()) {
     throw std::invalid_argument("GaussianNaiveBayes: feature vector of wrong length");
   }
+  std::vector<std::size_t> all(x.size());
+  for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
+  return logPosteriorOver(all, x);
+}
+
+std::vector<double> GaussianNaiveBayes::logPosteriorOver(const std::vector<std::size_t>& columns,
+                                                         const std::vector<double>& values) const {
+  if (values.size() != columns.size()) {
+    throw std::invalid_argument("GaussianNaiveBayes: as many values as columns needed");
+  }
+  for (std::size_t f : columns) {
+    if (f >= feature_names.size())
+      throw std::invalid_argument("GaussianNaiveBayes: no such column");
+  }
   std::vector<double> joint(classes.size());
   for (std::size_t c = 0; c < classes.size(); ++c) {
     double l = std::log(prior[c]);
-    for (std::size_t f = 0; f < x.size(); ++f) {
-      const double d = x[f] - mean[c][f];
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      const std::size_t f = columns[k];
+      const double d = values[k] - mean[c][f];
       l -= 0.5 * (kLog2Pi + std::log(variance[c][f]) + d * d / variance[c][f]);
     }
     joint[c] = l;

@@ -35,6 +35,12 @@ struct GaussianNaiveBayes {
   /// far x lies from every class). `x` must have feature_names.size() values (a bug otherwise:
   /// std::invalid_argument).
   std::vector<double> logPosterior(const std::vector<double>& x) const;
+  /// The same from some features only: `values[k]` is feature `columns[k]`. Naive Bayes
+  /// with the other features unobserved is this, they integrate out (an image where some
+  /// features cannot be computed still gets a posterior from the rest). A column out of
+  /// range or sizes that disagree are a bug (std::invalid_argument).
+  std::vector<double> logPosteriorOver(const std::vector<std::size_t>& columns,
+                                       const std::vector<double>& values) const;
   /// exp(logPosterior(x)): sums to 1.
   std::vector<double> posterior(const std::vector<double>& x) const;
   /// The class of largest posterior.

@@ -85,6 +85,7 @@ Result<SessionDiagnosis> diagnoseSessionImages(const fs::path& dir, const Diagno
     auto call = img ? diagnoseLeaf(model, *img) : Result<LeafDiagnosis>(img.error());
     if (call) {
       leaf.probability = call->p_positive;
+      leaf.leaf_colour_only = call->leaf_colour_only;
       call->texture = {};  // only the posteriors are combined
       diagnosed.push_back(std::move(*call));
     } else {

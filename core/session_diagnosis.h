@@ -31,6 +31,7 @@ struct SessionLeafDiagnosis {
   std::optional<int> leaf_index;
   std::optional<double> probability;  ///< of the model's positive class; empty when not diagnosed
   std::string error;                  ///< why not diagnosed
+  bool leaf_colour_only = false;      ///< called without texture windows (LeafDiagnosis)
 };
 
 /// The "diagnosis" block of traits.json.

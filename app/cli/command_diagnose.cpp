@@ -46,7 +46,9 @@ std::string fmt(const char* spec, double v) {
   return text;
 }
 
-double pct(long a, long b) { return b > 0 ? 100.0 * static_cast<double>(a) / b : 0.0; }
+double pct(long a, long b) {
+  return b > 0 ? 100.0 * static_cast<double>(a) / b : 0.0;
+}
 
 std::string posteriorText(const core::DiagnosisModel& model, const std::vector<double>& p) {
   std::string out;
@@ -82,7 +84,10 @@ long diagnoseSessions(const core::DiagnosisModel& model, const std::vector<fs::p
                 << (leaf.leaf_index ? std::to_string(*leaf.leaf_index) : std::string("?")) << "  ";
       if (leaf.probability) {
         std::cout << "p(" << model.positive_class << ")=" << fmt("%.4g", *leaf.probability)
-                  << " call=" << core::diagnosisCall(leaf.probability, params.uncertain_margin) << "\n";
+                  << " call=" << core::diagnosisCall(leaf.probability, params.uncertain_margin)
+                  << (leaf.leaf_colour_only ? "  (whole-leaf colour only: no texture window fits)"
+                                            : "")
+                  << "\n";
       } else {
         std::cout << "not diagnosed: " << leaf.error << "\n";
         ++failed_images;
@@ -108,7 +113,8 @@ int runDiagnoseCommand(int argc, char** argv) {
   };
   const auto model_path = args->value("model");
   if (!model_path) return fail(std::string("--model MODEL.json is required\n") + kUsage);
-  if (args->positional().empty()) return fail(std::string("give leaf images or folders\n") + kUsage);
+  if (args->positional().empty())
+    return fail(std::string("give leaf images or folders\n") + kUsage);
   auto model = core::loadDiagnosisModel(*model_path);
   if (!model) {
     return fail(model.error().message +
@@ -133,9 +139,10 @@ int runDiagnoseCommand(int argc, char** argv) {
       ++failed;
       continue;
     }
-    std::cout << in.file.string() << "  " << posteriorText(*model, leaf->posterior) << "call="
-              << callName(*model, leaf->positive)
-              << " windows=" << leaf->window_posteriors.size();
+    std::cout << in.file.string() << "  " << posteriorText(*model, leaf->posterior)
+              << "call=" << callName(*model, leaf->positive)
+              << " windows=" << leaf->window_posteriors.size()
+              << (leaf->leaf_colour_only ? " (whole-leaf colour only)" : "");
     if (in.label >= 0) {
       const bool truth = static_cast<std::size_t>(in.label) == positive;
       std::cout << " truth=" << classes[static_cast<std::size_t>(in.label)];
@@ -156,9 +163,8 @@ int runDiagnoseCommand(int argc, char** argv) {
   for (const auto& [plant, leaves] : by_plant) {
     auto call = core::diagnosePlant(*model, leaves);
     if (!call) return fail(call.error().message);
-    std::cout << "plant " << plant << "  " << posteriorText(*model, call->posterior) << "call="
-              << callName(*model, call->positive)
-              << " images=" << call->leaves;
+    std::cout << "plant " << plant << "  " << posteriorText(*model, call->posterior)
+              << "call=" << callName(*model, call->positive) << " images=" << call->leaves;
     // A plant's truth is known when all its images carry the same label.
     const auto& labels = plant_labels[plant];
     if (labels.front() >= 0 &&
@@ -171,10 +177,9 @@ int runDiagnoseCommand(int argc, char** argv) {
     std::cout << "\n";
   }
   if (labelled > 0) {
-    std::cout << "Accuracy per image: " << fmt("%.1f", pct(correct, labelled)) << " % ("
-              << correct << " of " << labelled << "); sensitivity "
-              << fmt("%.1f", pct(tp, tp + fn)) << " %, specificity " << fmt("%.1f", pct(tn, tn + fp))
-              << " %\n";
+    std::cout << "Accuracy per image: " << fmt("%.1f", pct(correct, labelled)) << " % (" << correct
+              << " of " << labelled << "); sensitivity " << fmt("%.1f", pct(tp, tp + fn))
+              << " %, specificity " << fmt("%.1f", pct(tn, tn + fp)) << " %\n";
   }
   if (plants_labelled > 0) {
     std::cout << "Accuracy per plant: " << fmt("%.1f", pct(plants_correct, plants_labelled))

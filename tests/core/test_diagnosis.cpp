@@ -103,6 +103,57 @@ TEST(Diagnosis, TrainsFromAFolderAndSeparatesStrongSymptoms) {
               phenoarm::core::positiveLogOdds(call->posterior, 1) / 4.0, 1e-6);
 }
 
+// A leaf too narrow for any texture window (here: windows wider than the blade) is called from
+// the whole-leaf colour features alone; a model without them still fails with what to do.
+TEST(Diagnosis, LeafWithoutAWindowIsCalledFromItsColourAlone) {
+  phenoarm::core::TrainingSet set;
+  set.classes = {"healthy", "infected"};
+  for (int k = 0; k < 8; ++k) {
+    for (bool infected : {false, true}) {
+      phenoarm::core::addTrainingImage(set, simLeaf(300 + k * 2 + infected, infected, 0.9),
+                                       infected, "leaf" + std::to_string(k), {});
+    }
+  }
+  auto model = phenoarm::core::trainDiagnosis(set, {});
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  phenoarm::core::DiagnosisModel narrow = *model;
+  narrow.params.windows.side_px = 1000;  // wider than any blade in these images
+  for (bool infected : {false, true}) {
+    const auto image = simLeaf(950 + infected, infected, 0.9);
+    auto windows = phenoarm::core::diagnoseLeaf(*model, image);
+    auto d = phenoarm::core::diagnoseLeaf(narrow, image);
+    ASSERT_TRUE(windows.ok() && d.ok()) << (d.ok() ? "" : d.error().message);
+    EXPECT_FALSE(windows->leaf_colour_only);
+    EXPECT_TRUE(d->leaf_colour_only);
+    EXPECT_TRUE(d->window_posteriors.empty());
+    EXPECT_EQ(d->positive, infected) << "p " << d->p_positive;
+    EXPECT_NEAR(d->posterior[0] + d->posterior[1], 1.0, 1e-9);
+    // The same call as from the colour features of the image with windows: windows do not
+    // enter it.
+    auto colour = phenoarm::core::diagnoseLeafColourOnly(*model, image);
+    ASSERT_TRUE(colour.ok());
+    EXPECT_NEAR(colour->p_positive, d->p_positive, 1e-12);
+  }
+  phenoarm::core::DiagnosisParams no_leaf_features;
+  no_leaf_features.leaf_colour_anomaly = false;
+  phenoarm::core::TrainingSet plain = set;
+  plain.x.clear();
+  plain.y.clear();
+  plain.feature_names.clear();
+  for (int k = 0; k < 8; ++k) {
+    for (bool infected : {false, true}) {
+      phenoarm::core::addTrainingImage(plain, simLeaf(300 + k * 2 + infected, infected, 0.9),
+                                       infected, "leaf" + std::to_string(k), no_leaf_features);
+    }
+  }
+  auto windows_only = phenoarm::core::trainDiagnosis(plain, no_leaf_features);
+  ASSERT_TRUE(windows_only.ok()) << windows_only.error().message;
+  windows_only->params.windows.side_px = 1000;
+  auto r = phenoarm::core::diagnoseLeaf(*windows_only, simLeaf(950, false, 0.0));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("smaller windows"), std::string::npos) << r.error().message;
+}
+
 TEST(Diagnosis, TrainingFolderErrorsSayWhatToDo) {
   auto r = phenoarm::core::trainDiagnosisFromFolder("/nonexistent/phenoarm/folder");
   ASSERT_FALSE(r.ok());

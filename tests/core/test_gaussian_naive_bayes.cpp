@@ -37,6 +37,29 @@ TEST(GaussianNaiveBayes, PosteriorIsBayesRuleNormalised) {
   EXPECT_EQ(m->predict({x}), a > b ? 0 : 1);
 }
 
+// Leaving features out integrates them out: the posterior from column 1 alone is that of the
+// model trained on column 1 alone (up to the smoothing, which depends on all columns).
+TEST(GaussianNaiveBayes, SomeColumnsGiveTheModelOfThoseColumns) {
+  const std::vector<std::vector<double>> x{{0, 3}, {2, 1}, {1, 2}, {4, 6}, {6, 9}, {8, 5}};
+  const std::vector<int> y{0, 0, 0, 1, 1, 1};
+  auto both = fitGaussianNaiveBayes(x, y, {"a", "b"}, {"f", "g"});
+  std::vector<std::vector<double>> g_only;
+  for (const auto& row : x) g_only.push_back({row[1]});
+  auto one = fitGaussianNaiveBayes(g_only, y, {"a", "b"}, {"g"});
+  ASSERT_TRUE(both.ok() && one.ok());
+  for (double g : {0.0, 3.5, 5.0, 12.0}) {
+    const auto sub = both->logPosteriorOver({1}, {g});
+    const auto ref = one->logPosterior({g});
+    EXPECT_NEAR(sub[0], ref[0], 1e-6) << g;
+    EXPECT_NEAR(sub[1], ref[1], 1e-6) << g;
+    // ... and differs from the posterior of both columns with f at either class mean.
+    EXPECT_GT(std::abs(both->logPosterior({1.0, g})[0] - sub[0]), 1e-3) << g;
+  }
+  EXPECT_EQ(both->logPosteriorOver({0, 1}, {3.0, 4.0}), both->logPosterior({3.0, 4.0}));
+  EXPECT_THROW(both->logPosteriorOver({2}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(both->logPosteriorOver({0, 1}, {1.0}), std::invalid_argument);
+}
+
 TEST(GaussianNaiveBayes, FarPointsStayFinite) {
   // Without log-sum-exp both joint likelihoods underflow to 0 and 0/0 is NaN.
   auto m = fitGaussianNaiveBayes({{0}, {1}, {10}, {11}}, {0, 0, 1, 1}, {"a", "b"}, {"f"});
