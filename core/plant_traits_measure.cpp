@@ -24,7 +24,9 @@ double median(std::vector<double> v) {
 /// unlike the full range it ignores the few edge samples a mixed pixel placed outside.
 double spanEstimate(const std::vector<double>& u) {
   if (u.size() < 8) return u.back() - u.front();
-  const auto at = [&](double f) { return u[static_cast<std::size_t>(f * static_cast<double>(u.size() - 1) + 0.5)]; };
+  const auto at = [&](double f) {
+    return u[static_cast<std::size_t>(f * static_cast<double>(u.size() - 1) + 0.5)];
+  };
   constexpr double lo = 0.1, sc = 0.8;
   return (at(1 - lo) - at(lo)) / sc;
 }
@@ -64,15 +66,17 @@ std::vector<double> fillUnseenSlices(const std::vector<double>& w) {
   for (int b = 0; b < first; ++b) out[b] = w[first];
   for (int b = first + 1, prev = first; b <= last; ++b) {
     if (w[b] <= 0) continue;
-    for (int k = prev + 1; k < b; ++k) out[k] = w[prev] + (w[b] - w[prev]) * (k - prev) / (b - prev);
+    for (int k = prev + 1; k < b; ++k)
+      out[k] = w[prev] + (w[b] - w[prev]) * (k - prev) / (b - prev);
     prev = b;
   }
   for (int b = last + 1; b < bins; ++b) out[b] = w[last] * (bins - b - 0.5) / (bins - last);
   return out;
 }
 
-WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::vector<Eigen::Vector3d>& skel,
-                          double length, double slice, double edge_allowance) {
+WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts,
+                          const std::vector<Eigen::Vector3d>& skel, double length, double slice,
+                          double edge_allowance, double width_from_fraction) {
   const int bins = std::max(1, static_cast<int>(std::ceil(length / slice)));
   std::vector<std::vector<Eigen::Vector3d>> offsets(bins);
   for (const Eigen::Vector3d& p : pts) {
@@ -99,19 +103,30 @@ WidthProfile widthProfile(const std::vector<Eigen::Vector3d>& pts, const std::ve
     w[b] = spanEstimate(u) + edge_allowance;
   }
   const std::vector<double> area_width = fillUnseenSlices(w);
-  // Widest slice after a 3-slice median, so one stray point does not set the width.
+  // Widest slice after a 3-slice median, so one stray point does not set the width; from
+  // width_from_fraction of the length on, unless nothing was measured there.
+  double widest_beyond = 0, widest = 0;
   for (int b = 0; b < bins; ++b) {
     double a = w[std::max(0, b - 1)], c = w[b], d = w[std::min(bins - 1, b + 1)];
     const double m = std::max(std::min(a, c), std::min(std::max(a, c), d));
-    prof.max_width = std::max(prof.max_width, m);
+    widest = std::max(widest, m);
+    if ((b + 0.5) * slice >= width_from_fraction * length)
+      widest_beyond = std::max(widest_beyond, m);
+  }
+  prof.max_width = widest_beyond > 0 ? widest_beyond : widest;
+  // No slice is wider than the blade's widest part: the widened base slices count at most
+  // that (bench-pipeline --plants 320, seeds 1000+ / 20000+: leaf area error mean 36.2 / 36.3
+  // -> 32.4 / 32.7 %, median 19.4 / 19.9 -> 19.6 / 20.0 %).
+  for (int b = 0; b < bins; ++b) {
     const double seg = std::min(slice, length - b * slice);
-    prof.area += area_width[b] * seg;
+    prof.area += std::min(area_width[b], prof.max_width) * seg;
   }
   return prof;
 }
 
-std::optional<Eigen::Vector3d> surfaceNormal(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& at,
-                                             double radius, bool rolled) {
+std::optional<Eigen::Vector3d> surfaceNormal(const std::vector<Eigen::Vector3d>& pts,
+                                             const Eigen::Vector3d& at, double radius,
+                                             bool rolled) {
   std::vector<Eigen::Vector3d> near;
   for (const auto& p : pts) {
     if ((p - at).norm() <= radius) near.push_back(p);
@@ -145,7 +160,8 @@ double circleFitRadius(const std::vector<Eigen::Vector3d>& pts, const StemAxis& 
   const Eigen::Vector3d u = axis.direction.unitOrthogonal();
   const Eigen::Vector3d v = axis.direction.cross(u);
   std::vector<Eigen::Vector2d> q;
-  for (const auto& p : pts) q.emplace_back((p - axis.point_base).dot(u), (p - axis.point_base).dot(v));
+  for (const auto& p : pts)
+    q.emplace_back((p - axis.point_base).dot(u), (p - axis.point_base).dot(v));
   Eigen::MatrixXd A(q.size(), 3);
   Eigen::VectorXd b(q.size());
   for (std::size_t k = 0; k < q.size(); ++k) {
@@ -178,8 +194,9 @@ double circleFitRadius(const std::vector<Eigen::Vector3d>& pts, const StemAxis& 
 /// Samples of view `v` whose rays may pass within `reach` of the axis: a cheap test without
 /// square roots (such a ray leaves the plane through the camera and the axis at most
 /// reach / (axis distance - reach) in angle), which most of an image's pixels fail.
-std::vector<std::size_t> raysNearAxis(const MergedCloud& cloud, std::size_t v, const Eigen::Vector3d& o,
-                                      const StemAxis& axis, double reach) {
+std::vector<std::size_t> raysNearAxis(const MergedCloud& cloud, std::size_t v,
+                                      const Eigen::Vector3d& o, const StemAxis& axis,
+                                      double reach) {
   std::vector<std::size_t> near;
   const Eigen::Vector3d to_axis = axis.point_base - o;
   const double axis_distance = (to_axis - to_axis.dot(axis.direction) * axis.direction).norm();
@@ -197,7 +214,8 @@ std::vector<std::size_t> raysNearAxis(const MergedCloud& cloud, std::size_t v, c
 
 /// Angular pixel pitch among `samples` (indices in image order): median angle between the
 /// rays of horizontally adjacent pixels that both returned a point; 0 when none are.
-double pixelPitch(const MergedCloud& cloud, const std::vector<std::size_t>& samples, const Eigen::Vector3d& o) {
+double pixelPitch(const MergedCloud& cloud, const std::vector<std::size_t>& samples,
+                  const Eigen::Vector3d& o) {
   std::vector<double> angles;
   for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
     const std::size_t i = samples[k], j = samples[k + 1];
@@ -211,8 +229,8 @@ double pixelPitch(const MergedCloud& cloud, const std::vector<std::size_t>& samp
 
 /// Silhouette diameter (see StemDiameterMethod::Silhouette) over the axial band [z0, z1].
 std::optional<double> silhouetteDiameter(const MergedCloud& cloud, const StemLeafSegmentation& seg,
-                                         const std::vector<Eigen::Vector3d>& origins, double z0, double z1,
-                                         float min_conf) {
+                                         const std::vector<Eigen::Vector3d>& origins, double z0,
+                                         double z1, float min_conf) {
   if (cloud.pixel_index.size() != cloud.points_base.size() || !seg.stem) return std::nullopt;
   const StemAxis& axis = *seg.stem;
   const bool has_conf = cloud.confidence.size() == cloud.points_base.size();
@@ -242,7 +260,8 @@ std::optional<double> silhouetteDiameter(const MergedCloud& cloud, const StemLea
       if ((on_ray - on_axis).norm() > reach || on_axis.z() < z0 || on_axis.z() > z1) continue;
       const bool trusted = !has_conf || cloud.confidence[i] >= min_conf;
       // On the stem when trusted; a mixed pixel reads farther than the stem, never nearer.
-      const bool on_stem = trusted ? std::abs(range - l) <= axis.radius_m + 0.006 : range >= l - axis.radius_m - 0.006;
+      const bool on_stem = trusted ? std::abs(range - l) <= axis.radius_m + 0.006
+                                   : range >= l - axis.radius_m - 0.006;
       if (!on_stem) continue;
       rows[static_cast<int>(std::floor(s / p))] += p * p;
     }
@@ -266,14 +285,15 @@ std::vector<Eigen::Vector3d> viewOrigins(const SessionManifest& manifest) {
 }
 
 PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentation& seg,
-                               const std::vector<Eigen::Vector3d>& view_origins_base, const TraitsParams& params,
-                               const MergedCloud* view_samples) {
+                               const std::vector<Eigen::Vector3d>& view_origins_base,
+                               const TraitsParams& params, const MergedCloud* view_samples) {
   PlantTraits traits;
   traits.soil_height_m = seg.soil_height_m;
   traits.warnings = seg.warnings;
   const std::vector<Eigen::Vector3f>& pts = cloud.points_base;
   if (seg.labels.size() != pts.size()) {
-    traits.warnings.push_back("traits: the segmentation does not belong to this cloud; nothing measured");
+    traits.warnings.push_back(
+        "traits: the segmentation does not belong to this cloud; nothing measured");
     return traits;
   }
   const bool has_conf = cloud.confidence.size() == pts.size();
@@ -305,7 +325,8 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     }
     LeafBaseHint hint;
     if (leaf.whorl && seg.stem && seg.stem_top_z) {
-      hint.anchor_base = seg.stem->pointAtHeight(*seg.stem_top_z + params.whorl_base_above_collar_m);
+      hint.anchor_base =
+          seg.stem->pointAtHeight(*seg.stem_top_z + params.whorl_base_above_collar_m);
     } else {
       hint.stem = seg.stem;
     }
@@ -314,7 +335,8 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     if (leaf.whorl) skeleton_params.tip_allowance_m = params.whorl_tip_allowance_m;
     // Reuse the midrib the segmentation traced when it traced it the same way.
     Result<LeafSkeleton> skel = makeError(ErrorCode::InvalidInput, "not traced");
-    if (leaf.midrib_base.size() >= 2 && !hint.anchor_base && params.skeleton.method == SkeletonMethod::Geodesic) {
+    if (leaf.midrib_base.size() >= 2 && !hint.anchor_base &&
+        params.skeleton.method == SkeletonMethod::Geodesic) {
       LeafMidrib midrib;
       midrib.polyline_base = leaf.midrib_base;
       midrib.points_used = leaf.points.size();
@@ -323,7 +345,8 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
       skel = fitLeafSkeleton(lp, hint, skeleton_params, ray_ptr);
     }
     if (!skel) {
-      traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no skeleton (" + skel.error().message +
+      traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no skeleton (" +
+                                skel.error().message +
                                 "); its length, width, area and angles are null");
       lt.base_base = leaf.base_base;
       traits.leaves.push_back(std::move(lt));
@@ -339,16 +362,20 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     const Eigen::Vector3d chord = lt.tip_base - lt.base_base;
     lt.inclination_rad = std::atan2(chord.z(), chord.head<2>().norm());
     lt.azimuth_rad = std::atan2(chord.y(), chord.x());
-    const WidthProfile prof = widthProfile(lpd, poly, skel->length_m, params.width_slice_m, params.width_edge_allowance_m);
+    const WidthProfile prof =
+        widthProfile(lpd, poly, skel->length_m, params.width_slice_m, params.width_edge_allowance_m,
+                     params.width_from_fraction);
     if (prof.max_width > 0) {
       lt.width_m = prof.max_width;
       lt.area_m2 = prof.area;
     } else {
-      traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": too few points across the blade; width and area are null");
+      traits.warnings.push_back("leaf " + std::to_string(leaf.index) +
+                                ": too few points across the blade; width and area are null");
     }
     lt.center_normal_base = surfaceNormal(lpd, lt.center_base, params.normal_radius_m, leaf.whorl);
     if (!lt.center_normal_base) {
-      traits.warnings.push_back("leaf " + std::to_string(leaf.index) + ": no flat patch at the centre; normal is null");
+      traits.warnings.push_back("leaf " + std::to_string(leaf.index) +
+                                ": no flat patch at the centre; normal is null");
     }
     traits.leaves.push_back(std::move(lt));
   }
@@ -370,7 +397,8 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
   // Diameter around mid-height, over the visible stem in that band.
   const double h = *seg.stem_top_z - soil;
   const double mid = soil + 0.5 * h;
-  double z0 = mid - 0.5 * params.diameter_band_fraction * h, z1 = mid + 0.5 * params.diameter_band_fraction * h;
+  double z0 = mid - 0.5 * params.diameter_band_fraction * h,
+         z1 = mid + 0.5 * params.diameter_band_fraction * h;
   std::vector<Eigen::Vector3d> band;
   for (std::size_t i : seg.stem_points) {
     if (pts[i].z() >= z0 && pts[i].z() <= z1) band.push_back(pts[i].cast<double>());
@@ -384,10 +412,15 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
       if (pts[i].z() <= z1) band.push_back(pts[i].cast<double>());
     }
   }
-  if (const double r = circleFitRadius(band, *seg.stem); r > 0) traits.stem_diameter_cylinder_m = 2 * r;
-  if (has_views) traits.stem_diameter_silhouette_m = silhouetteDiameter(view_samples ? *view_samples : cloud, seg, view_origins_base, z0, z1, params.min_confidence);
-  traits.stem_diameter_m = params.diameter_method == StemDiameterMethod::Silhouette ? traits.stem_diameter_silhouette_m
-                                                                                     : traits.stem_diameter_cylinder_m;
+  if (const double r = circleFitRadius(band, *seg.stem); r > 0)
+    traits.stem_diameter_cylinder_m = 2 * r;
+  if (has_views)
+    traits.stem_diameter_silhouette_m =
+        silhouetteDiameter(view_samples ? *view_samples : cloud, seg, view_origins_base, z0, z1,
+                           params.min_confidence);
+  traits.stem_diameter_m = params.diameter_method == StemDiameterMethod::Silhouette
+                               ? traits.stem_diameter_silhouette_m
+                               : traits.stem_diameter_cylinder_m;
   if (!traits.stem_diameter_m) {
     traits.warnings.push_back("stem diameter: too few stem samples for the chosen method; null");
   }

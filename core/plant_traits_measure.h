@@ -38,6 +38,13 @@ struct TraitsParams {
   /// filtered, so the trusted samples stop about half a pixel inside each margin (one
   /// SR4000 pixel is 3 mm at 0.7 m).
   double width_edge_allowance_m = 0.003;
+  /// The width is the widest slice from this fraction of the length on (the area takes
+  /// every slice, each at most that wide). A maize blade is widest about half way (the
+  /// simulated ones at 50-60 %); towards its base it meets the stem, the sheath and the other
+  /// leaves' bases, whose points widen the slices there. bench-pipeline --plants 320 (seeds
+  /// 1000+ / 20000+), leaf width error median 15.1 / 14.6 -> 14.5 / 14.2 %, mean 34.0 / 33.8
+  /// -> 24.7 / 24.8 % (0 = every slice; 0.25 and 0.4 gave a mean of 25.7 and 22.7 % on 1000+).
+  double width_from_fraction = 0.3;
   /// Points within this distance of the leaf centre give its surface normal (local PCA).
   double normal_radius_m = 0.015;
   /// The stem diameter is measured over this fraction of the stem height around mid-height.
@@ -68,6 +75,7 @@ std::vector<Eigen::Vector3d> viewOrigins(const SessionManifest& manifest);
 /// that cannot be measured stays empty with the reason in `warnings`. Never fails; re-entrant.
 PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentation& segmentation,
                                const std::vector<Eigen::Vector3d>& view_origins_base,
-                               const TraitsParams& params = {}, const MergedCloud* view_samples = nullptr);
+                               const TraitsParams& params = {},
+                               const MergedCloud* view_samples = nullptr);
 
 }  // namespace phenoarm::core

@@ -38,11 +38,12 @@ Eigen::Vector3d stemSurface(double az, double z) {
 Seedling seedling() {
   Seedling s;
   s.points = fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
-  fx::append(s.points, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.015, 0.003, 0.001, &s.low_midrib));
-  fx::append(s.points, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003,
-                                      0.001, &s.top_midrib));
-  fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, 1.5, 1.3, 0.12,
-                                      0.006, 0.003, 0.001, &s.whorl_midrib));
+  fx::append(s.points, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.015, 0.003,
+                                      0.001, &s.low_midrib));
+  fx::append(s.points, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20,
+                                      0.02, 0.003, 0.001, &s.top_midrib));
+  fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest,
+                                      1.5, 1.3, 0.12, 0.006, 0.003, 0.001, &s.whorl_midrib));
   return s;
 }
 
@@ -105,7 +106,8 @@ TEST(PlantTraitsMeasure, AnalyticSeedling) {
   // The flat ribbon's normal at its centre: tangent x horizontal side, up to sign.
   ASSERT_TRUE(low.center_normal_base);
   const auto pr = projectOntoSkeleton(s.low_midrib, true_centre);
-  const Eigen::Vector3d tangent = (s.low_midrib[pr.segment + 1] - s.low_midrib[pr.segment]).normalized();
+  const Eigen::Vector3d tangent =
+      (s.low_midrib[pr.segment + 1] - s.low_midrib[pr.segment]).normalized();
   const Eigen::Vector3d normal = tangent.cross(Eigen::Vector3d::UnitY()).normalized();
   EXPECT_GT(std::abs(low.center_normal_base->dot(normal)), 0.95);
   // Width 15 mm across; one-sided area length x width. Known limitation, measured: 1 mm of
@@ -131,9 +133,10 @@ TEST(PlantTraitsMeasure, NarrowBladeWidthIsNotTheRangeNoise) {
   std::normal_distribution<float> range_noise(0.0f, 0.003f);
   for (auto& p : narrow) p += range_noise(rng) * ray;
   fx::append(s.points, narrow);
-  fx::append(s.points, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02, 0.003, 0.001));
-  fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest, 1.5, 1.3, 0.12,
-                                      0.006, 0.003, 0.001));
+  fx::append(s.points, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20,
+                                      0.02, 0.003, 0.001));
+  fx::append(s.points, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest,
+                                      1.5, 1.3, 0.12, 0.006, 0.003, 0.001));
   MergedCloud cloud;
   cloud.points_base = s.points;
   const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
@@ -141,6 +144,42 @@ TEST(PlantTraitsMeasure, NarrowBladeWidthIsNotTheRangeNoise) {
   ASSERT_EQ(t.leaf_count, 3);
   ASSERT_TRUE(t.leaves[0].width_m);
   EXPECT_NEAR(*t.leaves[0].width_m, 0.006, 0.002);
+}
+
+// Points that widen a blade's base (the sheath, the stem, another leaf's base: here an 18 mm
+// wide flap over the first 15 mm of a 6 mm blade) do not set its width, the widest slice from
+// TraitsParams::width_from_fraction of the length on, nor widen its area.
+TEST(PlantTraitsMeasure, WhatWidensTheBladesBaseIsNotItsWidth) {
+  const auto measure = [](bool flap, const TraitsParams& params) {
+    std::vector<Eigen::Vector3f> pts =
+        fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
+    fx::append(pts, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.006, 0.0015));
+    if (flap)
+      fx::append(pts, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, 0.6, 0.015, 0.018, 0.0015));
+    fx::append(pts, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02,
+                                   0.003, 0.001));
+    fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest,
+                                   1.5, 1.3, 0.12, 0.006, 0.003, 0.001));
+    MergedCloud cloud;
+    cloud.points_base = pts;
+    const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+    const PlantTraits t = measurePlantTraits(cloud, seg, {}, params);
+    EXPECT_EQ(t.leaf_count, 3);
+    EXPECT_TRUE(!t.leaves.empty() && t.leaves[0].width_m && t.leaves[0].area_m2);
+    return t.leaves.empty() ? LeafTraits{} : t.leaves[0];
+  };
+  TraitsParams every_slice = analyticTraits();
+  every_slice.width_from_fraction = 0;
+  const LeafTraits with_flap = measure(true, analyticTraits()),
+                   blade = measure(false, analyticTraits());
+  const LeafTraits base_too = measure(true, every_slice);
+  ASSERT_TRUE(with_flap.width_m && blade.width_m && base_too.width_m);
+  EXPECT_NEAR(*with_flap.width_m, 0.006, 0.002);  // 7.5 mm: 5 samples across, 10-90 % / 0.8
+  EXPECT_EQ(*with_flap.width_m, *blade.width_m);
+  EXPECT_NEAR(*with_flap.area_m2 / *blade.area_m2, 1.0, 0.03);
+  // The flap, when every slice counts:
+  EXPECT_GT(*base_too.width_m, 0.015);
+  EXPECT_GT(*base_too.area_m2 / *blade.area_m2, 1.1);
 }
 
 // A stretch of blade the cameras did not see (15 mm, more than one 10 mm width slice) still
@@ -178,10 +217,12 @@ TEST(PlantTraitsMeasure, SilhouetteDiameterOfACylinderSeenByOneCamera) {
   for (int row = 0; row < kHeight; ++row) {
     for (int col = 0; col < kWidth; ++col) {
       const double az = (col - kWidth / 2 + 0.5) * kPitch, el = -(row - kHeight / 2 + 0.5) * kPitch;
-      const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
       // Ray against the vertical cylinder: |o_xy + t u_xy - c| = r.
       const Eigen::Vector2d w = origin.head<2>() - centre, d = u.head<2>();
-      const double a = d.squaredNorm(), b = 2 * w.dot(d), c = w.squaredNorm() - 0.25 * kDiameter * kDiameter;
+      const double a = d.squaredNorm(), b = 2 * w.dot(d),
+                   c = w.squaredNorm() - 0.25 * kDiameter * kDiameter;
       const double disc = b * b - 4 * a * c;
       if (disc < 0) continue;
       const double t = (-b - std::sqrt(disc)) / (2 * a);
@@ -249,9 +290,9 @@ TEST(PlantTraitsMeasure, MissingStemGivesNullsWithReasons) {
   EXPECT_FALSE(t.stem_diameter_m);
   ASSERT_TRUE(t.leaves[0].length_m);
   EXPECT_NEAR(*t.leaves[0].length_m, 0.12, 0.006);
-  const bool explained = std::any_of(t.warnings.begin(), t.warnings.end(), [](const std::string& w) {
-    return w.find("stem height") != std::string::npos;
-  });
+  const bool explained =
+      std::any_of(t.warnings.begin(), t.warnings.end(),
+                  [](const std::string& w) { return w.find("stem height") != std::string::npos; });
   EXPECT_TRUE(explained);
 }
 
@@ -269,7 +310,8 @@ TEST(PlantTraitsMeasure, ViewOriginsAreTheCameraCentres) {
   m.calibration.T_flange_tof.translation() = Eigen::Vector3d(0, 0, 0.1);
   ViewRecord v;
   v.T_base_flange.translation() = Eigen::Vector3d(0.2, 0.3, 0.4);
-  v.T_base_flange.linear() = Eigen::AngleAxisd(kPiTest, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  v.T_base_flange.linear() =
+      Eigen::AngleAxisd(kPiTest, Eigen::Vector3d::UnitX()).toRotationMatrix();
   m.views.push_back(v);
   const auto origins = viewOrigins(m);
   ASSERT_EQ(origins.size(), 1u);
@@ -279,7 +321,8 @@ TEST(PlantTraitsMeasure, ViewOriginsAreTheCameraCentres) {
 
 TEST(PlantTraitsMeasure, SimulatedV4PlantNearTruth) {
   core::testing::TempDir dir("traits");
-  const auto c = core::testing::simulateCase(core::testing::simParams(devices::sim::GrowthStage::V4), 6, dir.path());
+  const auto c = core::testing::simulateCase(
+      core::testing::simParams(devices::sim::GrowthStage::V4), 6, dir.path());
   NullProgress quiet;
   const auto out = runPipeline(c.session, PipelineParams{}, quiet);
   ASSERT_TRUE(out.ok());
@@ -290,7 +333,8 @@ TEST(PlantTraitsMeasure, SimulatedV4PlantNearTruth) {
   std::vector<double> errors;
   for (int k = 0; k < truth.leaf_count; ++k) {
     ASSERT_TRUE(t.leaves[k].length_m);
-    errors.push_back(std::abs(*t.leaves[k].length_m - truth.leaves[k].length_m) / truth.leaves[k].length_m);
+    errors.push_back(std::abs(*t.leaves[k].length_m - truth.leaves[k].length_m) /
+                     truth.leaves[k].length_m);
   }
   std::sort(errors.begin(), errors.end());
   EXPECT_LT(errors[errors.size() / 2], 0.08);
