@@ -176,15 +176,17 @@ std::size_t positiveIndex(const DiagnosisModel& model) {
 Result<LeafDiagnosis> diagnoseLeafColourOnly(const DiagnosisModel& model, const Image8& rgb) {
   const DiagnosisParams& params = model.params;
   const ColourChannel channel = params.colour_channel;
+  // The model's columns of the whole-leaf colour features, all of them or none.
   std::vector<std::size_t> columns;
-  if (params.leaf_colour_anomaly && channel != ColourChannel::None) {
-    const auto& names = model.classifier.feature_names;
-    for (const std::string& n : leafColourAnomalyNames(channel)) {
-      const auto it = std::find(names.begin(), names.end(), n);
-      if (it != names.end()) columns.push_back(static_cast<std::size_t>(it - names.begin()));
-    }
+  const std::vector<std::string> wanted =
+      params.leaf_colour_anomaly && channel != ColourChannel::None ? leafColourAnomalyNames(channel)
+                                                                   : std::vector<std::string>{};
+  const auto& names = model.classifier.feature_names;
+  for (const std::string& n : wanted) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    if (it != names.end()) columns.push_back(static_cast<std::size_t>(it - names.begin()));
   }
-  if (columns.empty() || columns.size() != leafColourAnomalyNames(channel).size()) {
+  if (columns.empty() || columns.size() != wanted.size()) {
     return makeError(ErrorCode::InvalidInput,
                      "The model has no whole-leaf colour features (train it with "
                      "--leaf-features) to call a leaf without texture windows.");
