@@ -55,10 +55,12 @@ ordered_json diagnosisBlockJson(const SessionDiagnosis& d, double margin) {
     e["leaf_index"] = l.leaf_index ? ordered_json(*l.leaf_index) : ordered_json(nullptr);
     e["file"] = l.file;
     e["probability"] = l.probability ? ordered_json(*l.probability) : ordered_json(nullptr);
-    if (l.probability)
+    if (l.probability) {
       e["call"] = diagnosisCall(l.probability, margin);
-    else
+      if (l.leaf_colour_only) e["leaf_colour_only"] = true;  // as core/traits_io.cpp
+    } else {
       e["error"] = l.error;
+    }
     per_leaf.push_back(e);
   }
   ordered_json j;

@@ -90,6 +90,7 @@ ordered_json diagnosisToJson(const TraitsDiagnosis& d) {
     e["probability"] = l.probability ? ordered_json(*l.probability) : ordered_json(nullptr);
     if (l.probability) {
       e["call"] = l.call;
+      if (l.leaf_colour_only) e["leaf_colour_only"] = true;
       ++diagnosed;
     } else {
       e["error"] = l.error;
@@ -128,6 +129,7 @@ TraitsDiagnosis diagnosisFromJson(JsonReader& in, const json& j) {
     if (in.member(e, lp, "probability") != nullptr) leaf.probability = in.number(e, lp, "probability");
     leaf.call = in.string(e, lp, "call");
     leaf.error = in.string(e, lp, "error");
+    leaf.leaf_colour_only = in.boolean(e, lp, "leaf_colour_only").value_or(false);
     d.per_leaf.push_back(std::move(leaf));
   }
   return d;

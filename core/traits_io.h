@@ -23,8 +23,11 @@ struct TraitsLeafDiagnosis {
   std::optional<int> leaf_index;      ///< the leaf imaged; empty when the image names none
   std::string file;                   ///< the image, relative to the session
   std::optional<double> probability;  ///< of infection; empty when the image was not diagnosed
-  std::string call;                   ///< "positive", "negative" or "uncertain"; "" when not diagnosed
-  std::string error;                  ///< why not diagnosed
+  std::string call;   ///< "positive", "negative" or "uncertain"; "" when not diagnosed
+  std::string error;  ///< why not diagnosed
+  /// Called without texture windows, from the whole-leaf colour alone (the leaf was too
+  /// narrow for one): key "leaf_colour_only", written only when true.
+  bool leaf_colour_only = false;
 };
 
 /// The "diagnosis" block of traits.json.
@@ -46,7 +49,7 @@ const TraitsLeafDiagnosis* leafDiagnosis(const TraitsDiagnosis& diagnosis, int l
 struct TraitsDocument {
   std::string session_id;
   std::string plant_id;
-  std::string software;                                   ///< "phenoarm <version>"
+  std::string software;                                  ///< "phenoarm <version>"
   nlohmann::json parameters = nlohmann::json::object();  ///< every parameter the pipeline used
   PlantTraits traits;
   std::size_t points_raw = 0;

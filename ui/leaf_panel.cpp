@@ -21,8 +21,8 @@ namespace phenoarm::ui {
 namespace {
 
 QString callText(const std::string& call, std::optional<double> p) {
-  const QString name = call == "positive"   ? QObject::tr("POSITIVE (infected)")
-                       : call == "negative" ? QObject::tr("negative (healthy)")
+  const QString name = call == "positive"    ? QObject::tr("POSITIVE (infected)")
+                       : call == "negative"  ? QObject::tr("negative (healthy)")
                        : call == "uncertain" ? QObject::tr("uncertain (send to the ELISA)")
                                              : QString::fromStdString(call);
   return p ? QObject::tr("%1, p(infected) = %2").arg(name).arg(*p, 0, 'f', 2) : name;
@@ -31,7 +31,8 @@ QString callText(const std::string& call, std::optional<double> p) {
 /// An Image8 (RGB) as a QImage that owns its pixels.
 QImage toQImage(const core::Image8& img) {
   if (img.channels != 3) return {};
-  return QImage(img.pixels.data(), img.width, img.height, img.width * 3, QImage::Format_RGB888).copy();
+  return QImage(img.pixels.data(), img.width, img.height, img.width * 3, QImage::Format_RGB888)
+      .copy();
 }
 
 }  // namespace
@@ -49,13 +50,15 @@ LeafPanel::LeafPanel(QWidget* parent) : QWidget(parent) {
   acquire_ = button(tr("Acquire"), "leaf_acquire",
                     tr("Locate the leaf target: its centre frame and the DSLR pose 200 mm off it, "
                        "checked against the arm's reach and the safety volume. Nothing moves."));
-  image_ = button(tr("Take color image"), "leaf_take_image",
-                  tr("Move the DSLR to the leaf, take a colour image and record it in the session."));
+  image_ =
+      button(tr("Take color image"), "leaf_take_image",
+             tr("Move the DSLR to the leaf, take a colour image and record it in the session."));
   diagnose_ = button(tr("Diagnose"), "leaf_diagnose",
                      tr("Call the session's leaf images infected or healthy (Settings > Diagnosis "
                         "model) and write the call to results/traits.json."));
-  grip_ = button(tr("Gripping"), "leaf_grip",
-                 tr("Bring the gripper to the leaf centre along its normal, close, open and retreat."));
+  grip_ =
+      button(tr("Gripping"), "leaf_grip",
+             tr("Bring the gripper to the leaf centre along its normal, close, open and retreat."));
   view_ = new LeafImageView(this);
   action_ = new QLabel(this);
   action_->setWordWrap(true);
@@ -88,7 +91,8 @@ LeafPanel::LeafPanel(QWidget* parent) : QWidget(parent) {
     syncButtons();
     emit leafChosen(selectedLeaf());
   });
-  connect(acquire_, &QPushButton::clicked, this, [this] { emit actionRequested(LeafAction::Locate); });
+  connect(acquire_, &QPushButton::clicked, this,
+          [this] { emit actionRequested(LeafAction::Locate); });
   connect(image_, &QPushButton::clicked, this, [this] { emit actionRequested(LeafAction::Image); });
   connect(grip_, &QPushButton::clicked, this, [this] { emit actionRequested(LeafAction::Probe); });
   connect(diagnose_, &QPushButton::clicked, this, &LeafPanel::diagnoseRequested);
@@ -106,18 +110,23 @@ void LeafPanel::setSession(const QString& dir, const core::TraitsDocument* trait
       // probe are the least reliable).
       const auto& leaves = traits->traits.leaves;
       for (const int index : devices::leafImagingOrder(traits->traits)) {
-        const auto l = std::find_if(leaves.begin(), leaves.end(), [&](const auto& x) { return x.index == index; });
-        const QString note = l->whorl ? tr(" (whorl, rolled)") : leaves_->count() == 0 ? tr(" (top)") : QString();
+        const auto l = std::find_if(leaves.begin(), leaves.end(),
+                                    [&](const auto& x) { return x.index == index; });
+        const QString note = l->whorl                ? tr(" (whorl, rolled)")
+                             : leaves_->count() == 0 ? tr(" (top)")
+                                                     : QString();
         leaves_->addItem(tr("Leaf %1%2").arg(index).arg(note), index);
       }
     }
   }
   readLeafImages();
   action_->setText(dir.isEmpty() ? tr("No session open.")
-                   : traits     ? QString()
-                                : tr("Not processed yet: the leaves are found by Process 3D data."));
-  if (traits) showDiagnosis(traits->diagnosis);
-  else diagnosis_->clear();
+                   : traits      ? QString()
+                            : tr("Not processed yet: the leaves are found by Process 3D data."));
+  if (traits)
+    showDiagnosis(traits->diagnosis);
+  else
+    diagnosis_->clear();
   showLeafImage(selectedLeaf());
   syncButtons();
 }
@@ -129,19 +138,24 @@ void LeafPanel::readLeafImages() {
   auto manifest = core::readSessionManifest(dir);
   if (!manifest) return;
   for (const core::ImageRecord& r : manifest->images)  // acquisition order: the latest wins
-    if (r.purpose == "diagnosis" && r.leaf_index) images_[*r.leaf_index] = QString::fromStdString((dir / r.file).string());
+    if (r.purpose == "diagnosis" && r.leaf_index)
+      images_[*r.leaf_index] = QString::fromStdString((dir / r.file).string());
 }
 
 void LeafPanel::showLeafImage(int leaf_index) {
   const auto it = images_.find(leaf_index);
   if (it == images_.end()) {
-    view_->setImage({}, leaf_index > 0 ? tr("Leaf %1 has no colour image yet: press Take color image.").arg(leaf_index)
-                                       : tr("No leaf chosen."));
+    view_->setImage(
+        {}, leaf_index > 0
+                ? tr("Leaf %1 has no colour image yet: press Take color image.").arg(leaf_index)
+                : tr("No leaf chosen."));
     return;
   }
   auto image = core::readImage(it->second.toStdString());
   if (!image) {
-    view_->setImage({}, tr("Cannot show %1: %2").arg(it->second, QString::fromStdString(image.error().message)));
+    view_->setImage(
+        {},
+        tr("Cannot show %1: %2").arg(it->second, QString::fromStdString(image.error().message)));
     return;
   }
   view_->setImage(toQImage(*image));
@@ -188,14 +202,20 @@ void LeafPanel::showOutcome(const LeafOutcome& o) {
 
 void LeafPanel::showDiagnosis(const core::TraitsDiagnosis& d) {
   if (d.call == "not_run" || d.call.empty()) {
-    diagnosis_->setText(images_.empty() ? tr("Diagnosis: not run (take a colour image of a leaf first).")
-                                        : tr("Diagnosis: not run (press Diagnose)."));
+    diagnosis_->setText(images_.empty()
+                            ? tr("Diagnosis: not run (take a colour image of a leaf first).")
+                            : tr("Diagnosis: not run (press Diagnose)."));
     return;
   }
-  QStringList lines{tr("<b>Plant: %1</b>").arg(callText(d.call, d.infected_probability).toHtmlEscaped())};
+  QStringList lines{
+      tr("<b>Plant: %1</b>").arg(callText(d.call, d.infected_probability).toHtmlEscaped())};
   for (const core::TraitsLeafDiagnosis& l : d.per_leaf) {
-    const QString who = l.leaf_index ? tr("Leaf %1").arg(*l.leaf_index) : QString::fromStdString(l.file);
-    lines << (l.probability ? tr("%1: %2").arg(who, callText(l.call, l.probability))
+    const QString who =
+        l.leaf_index ? tr("Leaf %1").arg(*l.leaf_index) : QString::fromStdString(l.file);
+    const QString basis =
+        l.leaf_colour_only ? tr(" (from the leaf's colour alone: too narrow for a texture window)")
+                           : QString();
+    lines << (l.probability ? tr("%1: %2%3").arg(who, callText(l.call, l.probability), basis)
                             : tr("%1: not diagnosed: %2").arg(who, QString::fromStdString(l.error)))
                  .toHtmlEscaped();
   }

@@ -113,11 +113,12 @@ TEST(TraitsIo, DiagnosisBlockAsDiagnoseWritesItReadsBackAndSurvivesARewrite) {
   EXPECT_EQ(fresh->diagnosis.call, "not_run");  // processed, not diagnosed
   EXPECT_FALSE(fresh->diagnosis.infected_probability.has_value());
 
-  // What 'phenoarm-cli diagnose' records: one leaf diagnosed, one image without a leaf.
+  // What 'phenoarm-cli diagnose' records: one leaf diagnosed (from its colour alone, too
+  // narrow for a texture window), one image without a leaf.
   SessionDiagnosis d;
   d.infected_probability = 0.8126;
   d.call = "positive";
-  d.per_leaf = {{"images/leaf_01.png", 1, 0.8754, ""}, {"images/leaf_02.png", 2, std::nullopt, "no leaf"}};
+  d.per_leaf = {{"images/leaf_01.png", 1, 0.8754, "", true}, {"images/leaf_02.png", 2, std::nullopt, "no leaf"}};
   d.leaves_diagnosed = 1;
   ASSERT_TRUE(writeDiagnosisBlock(tmp.path(), d, 0.1).ok());
   const auto written = nlohmann::json::parse(*readWholeFile(tmp.path() / "results" / "traits.json"));
@@ -128,6 +129,10 @@ TEST(TraitsIo, DiagnosisBlockAsDiagnoseWritesItReadsBackAndSurvivesARewrite) {
   ASSERT_EQ(back->diagnosis.per_leaf.size(), 2u);
   EXPECT_EQ(back->diagnosis.per_leaf[0].leaf_index, std::optional<int>(1));
   EXPECT_EQ(back->diagnosis.per_leaf[0].call, "positive");  // 0.8754 > 0.5 + 0.1
+  EXPECT_TRUE(back->diagnosis.per_leaf[0].leaf_colour_only);
+  EXPECT_FALSE(back->diagnosis.per_leaf[1].leaf_colour_only);
+  EXPECT_EQ(written.at("diagnosis").at("per_leaf")[0].at("leaf_colour_only"), true);
+  EXPECT_FALSE(written.at("diagnosis").at("per_leaf")[1].contains("leaf_colour_only"));
   EXPECT_FALSE(back->diagnosis.per_leaf[1].probability.has_value());
   EXPECT_EQ(back->diagnosis.per_leaf[1].error, "no leaf");
   ASSERT_NE(leafDiagnosis(back->diagnosis, 1), nullptr);

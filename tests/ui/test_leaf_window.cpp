@@ -40,7 +40,9 @@ class LeafWindowTest : public ::testing::Test {
     if (!test::haveDisplay()) GTEST_SKIP() << "no X display; run under xvfb-run -a";
     test::guiApp();
     std::string error;
-    session_ = test::simulatedSession(tmp_.path(), 1, true, error);  // seed 3's reachable leaf is seen too narrow for a texture window
+    session_ = test::simulatedSession(
+        tmp_.path(), 1, true,
+        error);  // seed 3's reachable leaf is seen too narrow for a texture window
     ASSERT_FALSE(session_.empty()) << error;
     window_ = std::make_unique<MainWindow>();
     window_->setSessionsRoot(test::qpath(tmp_.path() / "sessions"));
@@ -100,7 +102,8 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
   LeafOutcome located;
   for (int row = 0; row < panel.leafSelector()->count() && !located.reachable; ++row) {
     const int index = panel.leafSelector()->itemData(row).toInt();
-    const bool whorl = std::any_of(leaves.begin(), leaves.end(), [&](const auto& l) { return l.index == index && l.whorl; });
+    const bool whorl = std::any_of(leaves.begin(), leaves.end(),
+                                   [&](const auto& l) { return l.index == index && l.whorl; });
     EXPECT_EQ(panel.leafSelector()->itemText(row).contains(QStringLiteral("whorl")), whorl);
     if (whorl) continue;
     panel.leafSelector()->setCurrentIndex(row);
@@ -108,11 +111,13 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
     EXPECT_TRUE(located.error.isEmpty() || !located.reachable) << located.error.toStdString();
     EXPECT_FALSE(panel.actionText().isEmpty());
   }
-  ASSERT_TRUE(located.reachable) << "no leaf of the plant can be imaged: " << panel.actionText().toStdString();
+  ASSERT_TRUE(located.reachable) << "no leaf of the plant can be imaged: "
+                                 << panel.actionText().toStdString();
   ASSERT_TRUE(located.T_base_leaf && located.T_base_tool);
   const int leaf = located.leaf_index;
   EXPECT_EQ(window_->traitPanel()->selectedLeaf(), leaf) << "the table follows the selector";
-  const Eigen::Vector3d centre_in_camera = located.T_base_tool->inverse() * located.T_base_leaf->translation();
+  const Eigen::Vector3d centre_in_camera =
+      located.T_base_tool->inverse() * located.T_base_leaf->translation();
   EXPECT_NEAR(centre_in_camera.x(), 0.0, 1e-6);
   EXPECT_NEAR(centre_in_camera.y(), 0.0, 1e-6);
   EXPECT_GT(centre_in_camera.z(), 0.1) << "the leaf lies in front of the camera, at the stand-off";
@@ -125,9 +130,9 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
   ASSERT_TRUE(fs::exists(imaged.image_file.toStdString()));
   auto manifest = core::readSessionManifest(session_);
   ASSERT_TRUE(manifest);
-  const auto recorded = std::count_if(manifest->images.begin(), manifest->images.end(), [&](const core::ImageRecord& r) {
-    return r.purpose == "diagnosis" && r.leaf_index == leaf;
-  });
+  const auto recorded = std::count_if(
+      manifest->images.begin(), manifest->images.end(),
+      [&](const core::ImageRecord& r) { return r.purpose == "diagnosis" && r.leaf_index == leaf; });
   EXPECT_EQ(recorded, 1);
   const QImage shown = panel.imageView()->image();
   ASSERT_FALSE(shown.isNull());
@@ -145,7 +150,8 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
   EXPECT_TRUE(fs::exists(imaged.image_file.toStdString()));
 
   if (const char* dir = std::getenv("PHENOARM_TEST_SCREENSHOTS"))
-    fs::copy_file(imaged.image_file.toStdString(), fs::path(dir) / "leaf_image.png", fs::copy_options::overwrite_existing);
+    fs::copy_file(imaged.image_file.toStdString(), fs::path(dir) / "leaf_image.png",
+                  fs::copy_options::overwrite_existing);
 
   // Diagnose: the call goes to traits.json and the panel shows it per plant and per leaf.
   ASSERT_TRUE(panel.diagnoseButton()->isEnabled());
@@ -161,7 +167,8 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
   for (const auto& l : d.per_leaf) why += l.file + ": " + l.error + "; ";
   ASSERT_TRUE(d.infected_probability) << why;
   EXPECT_EQ(d.per_leaf.size(), 2u) << "both images of the leaf";
-  EXPECT_TRUE(panel.diagnosisText().contains(QStringLiteral("Plant:"))) << panel.diagnosisText().toStdString();
+  EXPECT_TRUE(panel.diagnosisText().contains(QStringLiteral("Plant:")))
+      << panel.diagnosisText().toStdString();
   EXPECT_TRUE(panel.diagnosisText().contains(QString::number(*d.infected_probability, 'f', 2)));
   EXPECT_TRUE(panel.diagnosisText().contains(QStringLiteral("Leaf %1").arg(leaf)));
   EXPECT_FALSE(traits->traits.leaves.empty());  // the 3D results were kept
@@ -171,11 +178,13 @@ TEST_F(LeafWindowTest, AcquireImageDiagnoseAndGripTheChosenLeaf) {
   const LeafOutcome gripped = run(panel.gripButton());
   if (gripped.error.isEmpty()) {
     ASSERT_TRUE(gripped.T_base_tool);
-    EXPECT_LT((gripped.T_base_tool->translation() - gripped.T_base_leaf->translation()).norm(), 1e-3)
+    EXPECT_LT((gripped.T_base_tool->translation() - gripped.T_base_leaf->translation()).norm(),
+              1e-3)
         << "melfa-sim is exact to its 0.01 mm format";
     EXPECT_FALSE(simulation_->server().snapshot().moving);
   } else {
-    EXPECT_TRUE(gripped.error.contains(QStringLiteral("Leaf %1").arg(leaf))) << gripped.error.toStdString();
+    EXPECT_TRUE(gripped.error.contains(QStringLiteral("Leaf %1").arg(leaf)))
+        << gripped.error.toStdString();
   }
   EXPECT_EQ(window_->connectionPanel()->deviceState(Device::Arm), DeviceState::Ready);
   EXPECT_TRUE(panel.acquireButton()->isEnabled());
@@ -195,6 +204,32 @@ TEST_F(LeafWindowTest, ImagingAnUnsimulatedSessionSaysWhatToDo) {
   ASSERT_TRUE(manifest);
   EXPECT_TRUE(std::none_of(manifest->images.begin(), manifest->images.end(),
                            [](const core::ImageRecord& r) { return r.purpose == "diagnosis"; }));
+}
+
+// A leaf called from its colour alone (too narrow for a texture window) says so; the others
+// do not.
+TEST(LeafPanelDiagnosis, ALeafCalledFromItsColourAloneSaysSo) {
+  if (!test::haveDisplay()) GTEST_SKIP() << "no X display; run under xvfb-run -a";
+  test::guiApp();
+  LeafPanel panel;
+  core::TraitsDiagnosis d;
+  d.call = "positive";
+  d.infected_probability = 0.9;
+  core::TraitsLeafDiagnosis narrow;
+  narrow.leaf_index = 4;
+  narrow.probability = 0.9;
+  narrow.call = "positive";
+  narrow.leaf_colour_only = true;
+  core::TraitsLeafDiagnosis wide = narrow;
+  wide.leaf_index = 3;
+  wide.leaf_colour_only = false;
+  d.per_leaf = {wide, narrow};
+  panel.showDiagnosis(d);
+  const QStringList lines = panel.diagnosisText().split(QStringLiteral("<br>"));
+  ASSERT_EQ(lines.size(), 3) << panel.diagnosisText().toStdString();
+  EXPECT_FALSE(lines[1].contains(QStringLiteral("colour alone"))) << lines[1].toStdString();
+  EXPECT_TRUE(lines[2].contains(QStringLiteral("Leaf 4"))) << lines[2].toStdString();
+  EXPECT_TRUE(lines[2].contains(QStringLiteral("colour alone"))) << lines[2].toStdString();
 }
 
 }  // namespace
