@@ -87,18 +87,21 @@ struct Summary {
 
 /// The fallback for leaves too narrow for a texture window (core::diagnoseLeafColourOnly),
 /// on every held-out image: what a call from the whole-leaf colour features alone is worth.
-void reportLeafColourOnly(const core::DiagnosisModel& model, const std::vector<Shot>& shots) {
+/// `textures` are the shots' extractions (an error: no window fits).
+void reportLeafColourOnly(const core::DiagnosisModel& model, const std::vector<Shot>& shots,
+                          const std::vector<core::Result<core::LeafTexture>>& textures) {
   if (!model.params.leaf_colour_anomaly || model.params.colour_channel == core::ColourChannel::None)
     return;
   Counts image, plant, no_window;
   std::map<int, std::vector<core::LeafDiagnosis>> by_plant;
   std::map<int, bool> infected;
-  for (const Shot& s : shots) {
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    const Shot& s = shots[i];
     if (s.plant % 2 == 0) continue;
     auto d = core::diagnoseLeafColourOnly(model, s.rgb);
     if (!d) continue;
     image.add(d->positive == s.infected);
-    if (!core::extractLeafTexture(s.rgb, model.params)) no_window.add(d->positive == s.infected);
+    if (!textures[i]) no_window.add(d->positive == s.infected);
     d->texture = {};
     by_plant[s.plant].push_back(std::move(*d));
     infected[s.plant] = s.infected;
@@ -266,7 +269,7 @@ Summary evaluate(const char* label, const std::vector<Shot>& shots,
       "%.1f %% (%d of %d)\n",
       margin, band, band_misses, misses, confident ? 100.0 * confident_right / confident : 0.0,
       confident_right, confident);
-  reportLeafColourOnly(*model, shots);
+  reportLeafColourOnly(*model, shots, textures);
   return {leaf_all, plant_l, leaf_sev, plant_sev_l, healthy_leaf, healthy_l};
 }
 

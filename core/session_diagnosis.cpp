@@ -6,6 +6,7 @@
 #include "core/file_io.h"
 #include "core/image_io.h"
 #include "core/session.h"
+#include "core/traits_io.h"
 
 namespace phenoarm::core {
 
@@ -49,27 +50,15 @@ std::string diagnosisCall(std::optional<double> p, double margin) {
 }
 
 ordered_json diagnosisBlockJson(const SessionDiagnosis& d, double margin) {
-  ordered_json per_leaf = ordered_json::array();
+  TraitsDiagnosis block;
+  block.call = d.call;
+  block.infected_probability = d.infected_probability;
   for (const SessionLeafDiagnosis& l : d.per_leaf) {
-    ordered_json e;
-    e["leaf_index"] = l.leaf_index ? ordered_json(*l.leaf_index) : ordered_json(nullptr);
-    e["file"] = l.file;
-    e["probability"] = l.probability ? ordered_json(*l.probability) : ordered_json(nullptr);
-    if (l.probability) {
-      e["call"] = diagnosisCall(l.probability, margin);
-      if (l.leaf_colour_only) e["leaf_colour_only"] = true;  // as core/traits_io.cpp
-    } else {
-      e["error"] = l.error;
-    }
-    per_leaf.push_back(e);
+    block.per_leaf.push_back({l.leaf_index, l.file, l.probability,
+                              l.probability ? diagnosisCall(l.probability, margin) : "", l.error,
+                              l.leaf_colour_only});
   }
-  ordered_json j;
-  j["infected_probability"] =
-      d.infected_probability ? ordered_json(*d.infected_probability) : ordered_json(nullptr);
-  j["call"] = d.call;
-  j["per_leaf"] = per_leaf;
-  j["leaves_diagnosed"] = d.leaves_diagnosed;
-  return j;
+  return diagnosisToJson(block);
 }
 
 Result<SessionDiagnosis> diagnoseSessionImages(const fs::path& dir, const DiagnosisModel& model,

@@ -46,9 +46,7 @@ struct SessionDiagnosis {
 /// probability) "uncertain".
 std::string diagnosisCall(std::optional<double> p, double uncertain_margin);
 
-/// The block as JSON: {"infected_probability", "call", "per_leaf": [{"leaf_index", "file",
-/// "probability", "call"} or, for an image that could not be diagnosed, {..., "probability":
-/// null, "error"}], "leaves_diagnosed"}.
+/// The block as JSON, each leaf called by diagnosisCall (see core::diagnosisToJson).
 nlohmann::ordered_json diagnosisBlockJson(const SessionDiagnosis& diagnosis,
                                           double uncertain_margin);
 

@@ -74,32 +74,6 @@ LeafTraits leafFromJson(JsonReader& in, const json& j, const std::string& p) {
   return leaf;
 }
 
-// The block as core/session_diagnosis.cpp writes it; an undiagnosed session's as before
-// diagnoses existed, so unprocessed readers see no change.
-ordered_json diagnosisToJson(const TraitsDiagnosis& d) {
-  ordered_json j{{"infected_probability", d.infected_probability ? ordered_json(*d.infected_probability)
-                                                                  : ordered_json(nullptr)},
-                 {"call", d.call},
-                 {"per_leaf", ordered_json::array()}};
-  if (d.per_leaf.empty() && !d.infected_probability) return j;
-  std::size_t diagnosed = 0;
-  for (const TraitsLeafDiagnosis& l : d.per_leaf) {
-    ordered_json e;
-    e["leaf_index"] = l.leaf_index ? ordered_json(*l.leaf_index) : ordered_json(nullptr);
-    e["file"] = l.file;
-    e["probability"] = l.probability ? ordered_json(*l.probability) : ordered_json(nullptr);
-    if (l.probability) {
-      e["call"] = l.call;
-      if (l.leaf_colour_only) e["leaf_colour_only"] = true;
-      ++diagnosed;
-    } else {
-      e["error"] = l.error;
-    }
-    j["per_leaf"].push_back(e);
-  }
-  j["leaves_diagnosed"] = diagnosed;
-  return j;
-}
 
 bool isPlantCall(const std::string& call) {
   return call == "positive" || call == "negative" || call == "uncertain" || call == "not_run";
@@ -136,6 +110,31 @@ TraitsDiagnosis diagnosisFromJson(JsonReader& in, const json& j) {
 }
 
 }  // namespace
+
+ordered_json diagnosisToJson(const TraitsDiagnosis& d) {
+  ordered_json j{{"infected_probability", d.infected_probability ? ordered_json(*d.infected_probability)
+                                                                  : ordered_json(nullptr)},
+                 {"call", d.call},
+                 {"per_leaf", ordered_json::array()}};
+  if (d.per_leaf.empty() && !d.infected_probability) return j;
+  std::size_t diagnosed = 0;
+  for (const TraitsLeafDiagnosis& l : d.per_leaf) {
+    ordered_json e;
+    e["leaf_index"] = l.leaf_index ? ordered_json(*l.leaf_index) : ordered_json(nullptr);
+    e["file"] = l.file;
+    e["probability"] = l.probability ? ordered_json(*l.probability) : ordered_json(nullptr);
+    if (l.probability) {
+      e["call"] = l.call;
+      if (l.leaf_colour_only) e["leaf_colour_only"] = true;
+      ++diagnosed;
+    } else {
+      e["error"] = l.error;
+    }
+    j["per_leaf"].push_back(e);
+  }
+  j["leaves_diagnosed"] = diagnosed;
+  return j;
+}
 
 const TraitsLeafDiagnosis* leafDiagnosis(const TraitsDiagnosis& d, int leaf_index) {
   for (const TraitsLeafDiagnosis& l : d.per_leaf) {

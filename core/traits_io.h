@@ -40,6 +40,13 @@ struct TraitsDiagnosis {
   std::vector<TraitsLeafDiagnosis> per_leaf;
 };
 
+/// The block as JSON (what 'phenoarm-cli diagnose' writes too): {"infected_probability",
+/// "call", "per_leaf": [{"leaf_index", "file", "probability", "call", and "leaf_colour_only":
+/// true when so} or, for an image that could not be diagnosed, {..., "probability": null,
+/// "error"}], "leaves_diagnosed"}. A session not diagnosed has no per_leaf entries and no
+/// "leaves_diagnosed", as before diagnoses existed, so unprocessed readers see no change.
+nlohmann::ordered_json diagnosisToJson(const TraitsDiagnosis& diagnosis);
+
 /// The per_leaf entry that diagnosed leaf `leaf_index`: the first with that index and a
 /// probability (several images of one leaf are combined in the plant's call only); nullptr
 /// when no image of the leaf was diagnosed.

@@ -26,12 +26,12 @@ expect() {
   fail "simulate-leaves failed"
 "$cli" train --images "$tmp/train" --out "$tmp/model.json" --folds 2 > /dev/null || fail "train failed"
 
-# Plants 2..PLANTS+1 (simulate gives plant i seed 2 + i), each scanned, processed, imaged.
-# Not plant 1: on the default station layout its collared leaves are out of the arm's reach
-# and its whorl, imaged from the arm's side, shows too little blade for a texture window
-# (about 1 plant in 6 gives no diagnosis; README).
+# Plants 1..PLANTS (simulate gives plant i seed 1 + i), each scanned, processed, imaged. On
+# the default station layout plant 1's collared leaves are out of the arm's reach and its
+# whorl, imaged from the arm's side, is too narrow for a texture window: it is called from
+# the leaf's colour alone.
 plants=${PLANTS:-4}
-"$cli" simulate --out "$tmp/s" --count "$plants" --seed 2 --created 2026-12-14T10:00:00Z \
+"$cli" simulate --out "$tmp/s" --count "$plants" --seed 1 --created 2026-12-14T10:00:00Z \
   > "$tmp/sessions.txt" 2> /dev/null || fail "simulate failed"
 mapfile -t sessions < "$tmp/sessions.txt"
 [ "${#sessions[@]}" -eq "$plants" ] || fail "expected $plants sessions"
@@ -86,7 +86,15 @@ for s in sys.argv[1:]:
           truth.get("infection_severity", 0), d["call"], d["infected_probability"])
 PY
 cat "$tmp/calls.txt"
-# Both kinds of plant are among them (half the seeds are infected; checked for seeds 2..5),
+# Plant 1's call is from its leaf's colour alone, and says so.
+grep -q "SIM-1/images/leaf_00.png .*(whole-leaf colour only" "$tmp/diag.txt" ||
+  fail "plant 1's leaf is not called from its colour alone"
+/usr/bin/python3 - "${sessions[0]}" <<'PY' || fail "plant 1's colour-only call is not recorded"
+import json, os, sys
+d = json.load(open(os.path.join(sys.argv[1], "results", "traits.json")))["diagnosis"]
+assert [e.get("leaf_colour_only", False) for e in d["per_leaf"]] == [True], d
+PY
+# Both kinds of plant are among them (half the seeds are infected; checked for seeds 1..4),
 # and every plant's probability is on its truth's side of 0.5: the infected plants' severities
 # (0.3..1, x0.8..1.2 per leaf) are in the range where the test_cli_diagnosis model is right on
 # most leaves, and two leaves per plant are combined. The model's probabilities are calibrated
