@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <tuple>
 #include <map>
@@ -447,10 +448,9 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   if (whorl.points.size() >= p.min_whorl_trusted_points && whorl_seen >= p.min_leaf_points) out.leaves.push_back(std::move(whorl));
 }
 
-}  // namespace
-
-StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_height_m,
-                                       const SegmentationParams& params) {
+/// The segmentation at the lengths of `params` as they are.
+StemLeafSegmentation segmentAtDesignScale(const MergedCloud& cloud, double soil_height_m,
+                                          const SegmentationParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
   StemLeafSegmentation out;
   out.soil_height_m = soil_height_m;
@@ -480,6 +480,53 @@ StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_hei
   orderLeaves(out);
   finishLabels(pts, is_trusted, out);
   out.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+/// Height above the soil under which 99 % of the plant's points lie (a stray point does not
+/// make a seedling tall); 0 without points above the soil.
+double plantHeight(const std::vector<Eigen::Vector3f>& pts, double soil_height_m, double soil_margin_m) {
+  std::vector<float> z;
+  for (const Eigen::Vector3f& p : pts) {
+    if (p.allFinite() && p.z() >= soil_height_m + soil_margin_m) z.push_back(p.z());
+  }
+  if (z.empty()) return 0;
+  const auto at = z.begin() + static_cast<std::ptrdiff_t>(0.99 * static_cast<double>(z.size() - 1));
+  std::nth_element(z.begin(), at, z.end());
+  return *at - soil_height_m;
+}
+
+}  // namespace
+
+StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_height_m,
+                                       const SegmentationParams& params) {
+  const double height = plantHeight(cloud.points_base, soil_height_m, params.soil_margin_m);
+  if (params.design_plant_height_m <= 0 || height <= params.design_plant_height_m) {
+    return segmentAtDesignScale(cloud, soil_height_m, params);
+  }
+  // Shrink about the soil below the origin, segment, and grow what was found back.
+  const double k = height / params.design_plant_height_m;
+  const Eigen::Vector3d origin(0, 0, soil_height_m);
+  MergedCloud shrunk = cloud;
+  for (Eigen::Vector3f& p : shrunk.points_base) p = (origin + (p.cast<double>() - origin) / k).cast<float>();
+  StemLeafSegmentation out = segmentAtDesignScale(shrunk, soil_height_m, params);
+  const auto grow = [&](const Eigen::Vector3d& p) { return Eigen::Vector3d(origin + (p - origin) * k); };
+  if (out.stem) {
+    out.stem->point_base = grow(out.stem->point_base);
+    out.stem->radius_m *= k;
+  }
+  if (out.stem_top_z) out.stem_top_z = soil_height_m + (*out.stem_top_z - soil_height_m) * k;
+  for (SegmentedLeaf& leaf : out.leaves) {
+    leaf.base_base = grow(leaf.base_base);
+    for (Eigen::Vector3d& q : leaf.midrib_base) q = grow(q);
+  }
+  out.length_scale = k;
+  char note[160];
+  std::snprintf(note, sizeof note,
+                "segmentation: the plant is %.2f m tall, over the %.2f m its lengths are set for; it was "
+                "segmented shrunk %.2f times",
+                height, params.design_plant_height_m, k);
+  out.warnings.push_back(note);
   return out;
 }
 

@@ -39,6 +39,12 @@ struct SegmentationParams {
   float min_confidence = 0.5f;
   /// Points lower than soil height + this are soil noise, never plant.
   double soil_margin_m = 0.004;
+  /// Every length here suits plants up to this tall (V2 to V5 seedlings, which the station
+  /// frames up to about 0.5 m). A taller plant (99 % of its points below its height) is
+  /// segmented as its likeness shrunk to this height about the soil, so its organs keep the
+  /// proportions to these lengths; what was found is grown back (length_scale in the result).
+  /// 0 turns this off.
+  double design_plant_height_m = 0.5;
   double cluster_tolerance_m = 0.008;  ///< Euclidean clustering linkage distance
   std::size_t min_leaf_points = 6;     ///< smaller clusters are noise
   /// Robust: the whorl (the trunk's column above the top collar) needs min_leaf_points
@@ -121,6 +127,9 @@ struct StemLeafSegmentation {
   std::optional<double> stem_top_z;
   double soil_height_m = 0;
   std::size_t trusted_points = 0;  ///< points at or above min_confidence
+  /// Plant height over SegmentationParams::design_plant_height_m when it was segmented shrunk
+  /// by that factor; 1 otherwise.
+  double length_scale = 1;
   std::vector<std::string> warnings;
   double elapsed_ms = 0;
 };

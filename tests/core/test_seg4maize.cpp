@@ -233,5 +233,26 @@ TEST(Seg4MaizeRealPlants, SegmentationMatchesTheOrganPartition) {
   EXPECT_GT(robust_organ, thesis_organ + 0.1 * static_cast<double>(names.size()));
 }
 
+TEST(Seg4MaizeRealPlants, TallPlantsAreSegmentedAtTheDesignHeight) {
+  SKIP_WITHOUT_REAL_PLANTS();
+  // The three tallest plants, 1.6 to 1.75 m with 9 or 10 leaves, their points 7.5-9.4 mm apart.
+  for (const std::string name : {"plant_27", "plant_23", "plant_28"}) {
+    auto plant = loadSeg4MaizePlant(realDataDir() / name);
+    ASSERT_TRUE(plant) << plant.error().message;
+    const StemLeafSegmentation seg = segmentStemLeaves(plant->points, 0.0);
+    EXPECT_GT(seg.length_scale, 2.5) << name;
+    const auto score = scoreOrganSegmentation(plant->truth_labels, seg.labels);
+    // Measured (bench-seg4maize): one leaf short on each, the top leaves merged in the whorl.
+    EXPECT_LE(std::abs(score.predicted_leaves - score.truth_leaves), 1) << name;
+    EXPECT_GE(score.organ_accuracy, 0.8) << name;
+    // At the seedlings' lengths their leaves break into pieces: 13 to 26 were counted.
+    SegmentationParams as_is;
+    as_is.design_plant_height_m = 0;
+    const auto unscaled =
+        scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, as_is).labels);
+    EXPECT_GE(unscaled.predicted_leaves - unscaled.truth_leaves, 3) << name;
+  }
+}
+
 }  // namespace
 }  // namespace phenoarm::core

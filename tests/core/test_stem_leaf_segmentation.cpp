@@ -128,6 +128,42 @@ TEST(StemLeafSegmentation, RobustCountsALeafUnfoldedAboveTheTopCollar) {
   EXPECT_EQ(segmentStemLeaves(pts, kSoil, lumped).leaves.size(), 3u);
 }
 
+TEST(StemLeafSegmentation, APlantTallerThanTheDesignHeightIsSegmentedAtThatHeight) {
+  // The seedling grown four times (stem 20 mm across, 1 m tall), its samples 12 mm apart as
+  // a scanner sees a large plant: farther apart than the 8 mm cluster linkage.
+  constexpr double kGrowth = 4;
+  std::vector<Eigen::Vector3f> tall = analyticSeedling(1.5);
+  const Eigen::Vector3f soil(0, 0, static_cast<float>(kSoil));
+  for (Eigen::Vector3f& p : tall) p = soil + (p - soil) * static_cast<float>(kGrowth);
+  float top = 0;
+  for (const Eigen::Vector3f& p : tall) top = std::max(top, p.z());
+
+  const StemLeafSegmentation seg = segmentStemLeaves(tall, kSoil, analyticParams());
+  ASSERT_EQ(seg.leaves.size(), 3u);
+  EXPECT_TRUE(seg.leaves[2].whorl);
+  // Shrunk to 0.5 m (its 99th height percentile) and grown back: the collars and the stem
+  // in the tall plant's own metres.
+  EXPECT_GT(seg.length_scale, 0.9 * (top - kSoil) / 0.5);
+  EXPECT_LE(seg.length_scale, (top - kSoil) / 0.5);
+  ASSERT_EQ(seg.warnings.size(), 1u);
+  EXPECT_NE(seg.warnings[0].find("segmented shrunk"), std::string::npos) << seg.warnings[0];
+  ASSERT_TRUE(seg.stem_top_z.has_value());
+  EXPECT_NEAR(*seg.stem_top_z, kSoil + kGrowth * (kTopCollar - kSoil), kGrowth * 0.006);
+  EXPECT_NEAR(seg.leaves[0].base_base.z(), kSoil + kGrowth * (kLowerCollar - kSoil), kGrowth * 0.006);
+  EXPECT_NEAR(seg.stem->radius_m, kGrowth * kStemRadius, kGrowth * 0.002);
+  ASSERT_FALSE(seg.leaves[0].midrib_base.empty());
+  EXPECT_GT(seg.leaves[0].midrib_base.back().x(), 0.8 * kGrowth + 0.1) << "the leaf reaches out";
+
+  // At the lengths as they are, the samples fall apart.
+  SegmentationParams as_is = analyticParams();
+  as_is.design_plant_height_m = 0;
+  const StemLeafSegmentation unscaled = segmentStemLeaves(tall, kSoil, as_is);
+  EXPECT_EQ(unscaled.length_scale, 1);
+  EXPECT_NE(unscaled.leaves.size(), 3u);
+  // A plant within the design height is segmented as it is.
+  EXPECT_EQ(segmentStemLeaves(analyticSeedling(1.5), kSoil, analyticParams()).length_scale, 1);
+}
+
 TEST(StemLeafSegmentation, EmptyAndSoilOnlyCloudsGiveWarningsNotCrashes) {
   for (const auto& pts : {std::vector<Eigen::Vector3f>{}, std::vector<Eigen::Vector3f>(50, Eigen::Vector3f(0.8f, 0, 0.1f))}) {
     for (auto method : {SegmentationMethod::Thesis, SegmentationMethod::Robust}) {
