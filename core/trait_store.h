@@ -18,9 +18,9 @@ class TraitStoreBackend;
 /// Version of the trait database schema this code writes (SQLite: `PRAGMA user_version`;
 /// PostgreSQL: the phenoarm_trait_store table); databases with a newer version are refused,
 /// older ones are migrated on open, in one transaction, keeping every row. Version 2 added
-/// the diagnosis columns; sessions stored by version 1 export empty diagnosis cells until
-/// imported again.
-inline constexpr int kTraitStoreSchemaVersion = 2;
+/// the diagnosis columns, version 3 whether a leaf's call came from its colour alone;
+/// sessions stored by an older version export those cells empty until imported again.
+inline constexpr int kTraitStoreSchemaVersion = 3;
 
 /// Which stored sessions an export covers; every field is optional and an empty selection is
 /// every session. Dates are YYYY-MM-DD and compare with the date part of the session's

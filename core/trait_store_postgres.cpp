@@ -131,19 +131,23 @@ Result<ImportOutcome> PostgresTraitStore::importSession(const SessionManifest& m
 
   for (std::size_t i = 0; i < t.leaves.size(); ++i) {
     const LeafTraits& leaf = t.leaves[i];
-    // Only what the trait table shows of the leaf's image: its call and probability.
+    // Only what the trait table shows of the leaf's image: its call, probability and basis.
     const TraitsLeafDiagnosis* d = leafDiagnosis(doc.diagnosis, leaf.index);
-    pg::Param leaf_call;
-    if (d) leaf_call = d->call;
+    pg::Param leaf_call, colour_only;
+    if (d) {
+      leaf_call = d->call;
+      if (d->leaf_colour_only) colour_only = std::string(*d->leaf_colour_only ? "true" : "false");
+    }
     pg::Rows leaf_row = conn_.exec(
         "INSERT INTO leaf_traits(session_key, position, leaf_index, length_m, width_m, "
         "area_m2, inclination_rad, azimuth_rad, points, whorl, diagnosis_call, "
-        "infected_probability) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
+        "infected_probability, diagnosis_colour_only) "
+        "VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13)",
         {key, num(static_cast<long long>(i)), num(leaf.index), pg::floatParam(leaf.length_m),
          pg::floatParam(leaf.width_m), pg::floatParam(leaf.area_m2),
          pg::floatParam(leaf.inclination_rad), pg::floatParam(leaf.azimuth_rad),
          num(static_cast<long long>(leaf.points)), num(leaf.whorl ? 1 : 0), leaf_call,
-         pg::floatParam(d ? d->probability : std::nullopt)});
+         pg::floatParam(d ? d->probability : std::nullopt), colour_only});
     if (!leaf_row.ok()) return error("store the leaf traits of " + m.id, leaf_row);
   }
 
@@ -179,7 +183,7 @@ Result<std::vector<StoredSession>> PostgresTraitStore::readSessions(const Sessio
   pg::Rows leaves = conn_.exec(
       std::string("SELECT l.session_key, l.leaf_index, l.length_m, l.width_m, l.area_m2, "
                   "l.inclination_rad, l.azimuth_rad, l.points, l.whorl, l.diagnosis_call, "
-                  "l.infected_probability FROM leaf_traits l "
+                  "l.infected_probability, l.diagnosis_colour_only FROM leaf_traits l "
                   "JOIN sessions s ON s.session_key = l.session_key ") +
           kSelection + "ORDER BY l.session_key, l.position",
       params);
@@ -220,8 +224,11 @@ Result<std::vector<StoredSession>> PostgresTraitStore::readSessions(const Sessio
     leaf.points = static_cast<std::size_t>(leaves.integer(r, 7));
     leaf.whorl = leaves.integer(r, 8) != 0;
     TraitsDocument& doc = out[it->second].traits;
-    if (auto p = leaves.real(r, 10))
-      doc.diagnosis.per_leaf.push_back({leaf.index, "", p, leaves.text(r, 9), ""});
+    if (auto p = leaves.real(r, 10)) {
+      std::optional<bool> colour_only;  // NULL (stored before schema 3): unknown
+      if (!leaves.isNull(r, 11)) colour_only = leaves.text(r, 11) == "t";
+      doc.diagnosis.per_leaf.push_back({leaf.index, "", p, leaves.text(r, 9), "", colour_only});
+    }
     doc.traits.leaves.push_back(std::move(leaf));
   }
   return out;

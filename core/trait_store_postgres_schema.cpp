@@ -67,6 +67,7 @@ CREATE TABLE leaf_traits (
   whorl bigint NOT NULL,
   diagnosis_call text,
   infected_probability double precision,
+  diagnosis_colour_only boolean,
   PRIMARY KEY (session_key, position)
 );
 )sql";
@@ -77,6 +78,11 @@ ALTER TABLE plant_traits ADD COLUMN diagnosis_call text;
 ALTER TABLE plant_traits ADD COLUMN infected_probability double precision;
 ALTER TABLE leaf_traits ADD COLUMN diagnosis_call text;
 ALTER TABLE leaf_traits ADD COLUMN infected_probability double precision;
+)sql";
+
+// Schema 2 -> 3, likewise.
+constexpr const char* kMigrateTo3Sql = R"sql(
+ALTER TABLE leaf_traits ADD COLUMN diagnosis_colour_only boolean;
 )sql";
 
 enum class Found { Ours, Older, Empty };
@@ -160,7 +166,10 @@ Status preparePostgresTraitStoreSchema(pg::Connection& conn, const std::string& 
       const std::string doing = "migrate the schema from version " + version.text(0, 0) +
                                 " to " + std::to_string(kTraitStoreSchemaVersion) +
                                 " (nothing was changed; the user needs ALTER rights on the tables)";
-      if (pg::Rows r = conn.exec(kMigrateTo2Sql); !r.ok()) return postgresStoreError(conn, where, doing, r);
+      if (version.integer(0, 0) < 2) {
+        if (pg::Rows r = conn.exec(kMigrateTo2Sql); !r.ok()) return postgresStoreError(conn, where, doing, r);
+      }
+      if (pg::Rows r = conn.exec(kMigrateTo3Sql); !r.ok()) return postgresStoreError(conn, where, doing, r);
       pg::Rows mark = conn.exec("UPDATE phenoarm_trait_store SET schema_version = $1",
                                 {std::to_string(kTraitStoreSchemaVersion)});
       if (!mark.ok()) return postgresStoreError(conn, where, doing, mark);

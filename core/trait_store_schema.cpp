@@ -63,6 +63,7 @@ CREATE TABLE leaf_traits (
   whorl INTEGER NOT NULL,
   diagnosis_call TEXT,
   infected_probability REAL,
+  diagnosis_colour_only INTEGER,
   PRIMARY KEY (session_key, position)
 ) STRICT;
 )sql";
@@ -75,6 +76,11 @@ ALTER TABLE plant_traits ADD COLUMN diagnosis_call TEXT;
 ALTER TABLE plant_traits ADD COLUMN infected_probability REAL;
 ALTER TABLE leaf_traits ADD COLUMN diagnosis_call TEXT;
 ALTER TABLE leaf_traits ADD COLUMN infected_probability REAL;
+)sql";
+
+// Schema 2 -> 3: whether a leaf's call came from its colour alone (NULL before, as above).
+constexpr const char* kMigrateTo3Sql = R"sql(
+ALTER TABLE leaf_traits ADD COLUMN diagnosis_colour_only INTEGER;
 )sql";
 
 /// Runs a one-value query (a PRAGMA, a count) into `out`; returns SQLite's code.
@@ -155,7 +161,8 @@ Status prepareTraitStoreSchema(sqlite3* db, const std::filesystem::path& file) {
     const std::string doing = "migrate the schema from version " + std::to_string(version) +
                               " to " + std::to_string(kTraitStoreSchemaVersion) +
                               " (the file is unchanged; check that it is writable)";
-    if (sqlite3_exec(db, kMigrateTo2Sql, nullptr, nullptr, nullptr) != SQLITE_OK ||
+    if ((version < 2 && sqlite3_exec(db, kMigrateTo2Sql, nullptr, nullptr, nullptr) != SQLITE_OK) ||
+        sqlite3_exec(db, kMigrateTo3Sql, nullptr, nullptr, nullptr) != SQLITE_OK ||
         sqlite3_exec(db, set_version.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) {
       return traitStoreError(db, file, doing);
     }

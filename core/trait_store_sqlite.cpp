@@ -111,7 +111,8 @@ Result<ImportOutcome> SqliteTraitStore::importSession(const SessionManifest& m,
       db_,
       "INSERT INTO leaf_traits(session_key, position, leaf_index, length_m, width_m, "
       "area_m2, inclination_rad, azimuth_rad, points, whorl, diagnosis_call, "
-      "infected_probability) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+      "infected_probability, diagnosis_colour_only) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
   for (std::size_t i = 0; i < t.leaves.size(); ++i) {
     const LeafTraits& leaf = t.leaves[i];
     leaf_row.bind(1, key)
@@ -121,11 +122,16 @@ Result<ImportOutcome> SqliteTraitStore::importSession(const SessionManifest& m,
     leaf_row.bind(7, leaf.inclination_rad).bind(8, leaf.azimuth_rad);
     leaf_row.bind(9, static_cast<long long>(leaf.points))
         .bind(10, static_cast<long long>(leaf.whorl));
-    // Only what the trait table shows of the leaf's image: its call and probability.
+    // Only what the trait table shows of the leaf's image: its call, probability and basis.
     if (const TraitsLeafDiagnosis* d = leafDiagnosis(doc.diagnosis, leaf.index)) {
       leaf_row.bind(11, d->call).bind(12, d->probability);
+      if (d->leaf_colour_only) {
+        leaf_row.bind(13, static_cast<long long>(*d->leaf_colour_only));
+      } else {
+        leaf_row.bindNull(13);
+      }
     } else {
-      leaf_row.bindNull(11).bindNull(12);
+      leaf_row.bindNull(11).bindNull(12).bindNull(13);
     }
     if (leaf_row.step() != SQLITE_DONE)
       return traitStoreError(db_, path_, "store the leaf traits of " + m.id);
@@ -169,7 +175,8 @@ Result<std::vector<StoredSession>> SqliteTraitStore::readSessions(const SessionS
   sqlite::Statement leaves(
       db_,
       "SELECT leaf_index, length_m, width_m, area_m2, inclination_rad, azimuth_rad, points, "
-      "whorl, diagnosis_call, infected_probability FROM leaf_traits WHERE session_key = ?1 ORDER BY position");
+      "whorl, diagnosis_call, infected_probability, diagnosis_colour_only FROM leaf_traits "
+      "WHERE session_key = ?1 ORDER BY position");
 
   std::vector<StoredSession> out;
   int rc = SQLITE_ROW;
@@ -203,7 +210,11 @@ Result<std::vector<StoredSession>> SqliteTraitStore::readSessions(const SessionS
       leaf.azimuth_rad = leaves.real(5);
       leaf.points = static_cast<std::size_t>(leaves.integer(6));
       leaf.whorl = leaves.integer(7) != 0;
-      if (auto p = leaves.real(9)) doc.diagnosis.per_leaf.push_back({leaf.index, "", p, leaves.text(8), ""});
+      if (auto p = leaves.real(9)) {
+        std::optional<bool> colour_only;  // NULL (stored before schema 3): unknown
+        if (!leaves.isNull(10)) colour_only = leaves.integer(10) != 0;
+        doc.diagnosis.per_leaf.push_back({leaf.index, "", p, leaves.text(8), "", colour_only});
+      }
       doc.traits.leaves.push_back(std::move(leaf));
     }
     if (leaf_rc != SQLITE_DONE) return traitStoreError(db_, path_, "read the leaves of " + m.id);

@@ -28,6 +28,12 @@ std::string quoted(const std::string& cell) {
   return out + "\"";
 }
 
+/// Empty for a leaf without a call (as its call and probability cells are) and when unknown.
+std::string colourOnlyCell(const TraitsLeafDiagnosis* d) {
+  if (!d || !d->probability || !d->leaf_colour_only) return "";
+  return *d->leaf_colour_only ? "true" : "false";
+}
+
 }  // namespace
 
 const std::vector<std::string>& traitTableColumns() {
@@ -37,7 +43,10 @@ const std::vector<std::string>& traitTableColumns() {
       "plant_height_mm", "stem_diameter_mm", "leaf_length_mm",  "leaf_width_mm",     "leaf_area_mm2",
       "leaf_inclination_deg", "leaf_azimuth_deg", "leaf_points",
       // Appended after the traits, so readers that take columns by position keep working.
-      "diagnosis_call",  "infected_probability"};
+      "diagnosis_call",  "infected_probability",
+      // Leaf rows with a call: "true" when it came from the leaf's colour alone (too narrow for
+      // a texture window), else "false".
+      "diagnosis_colour_only"};
   return columns;
 }
 
@@ -49,7 +58,7 @@ std::vector<std::vector<std::string>> traitTableRows(const SessionManifest& m, c
   rows.push_back({m.id, p.id, p.batch, p.treatment, dai, m.created, "plant", "", std::to_string(t.leaf_count),
                   number(t.stem_height_m, kMmPerM, 1), number(t.plant_height_m, kMmPerM, 1),
                   number(t.stem_diameter_m, kMmPerM, 2), "", "", "", "", "", "", doc.diagnosis.call,
-                  number(doc.diagnosis.infected_probability, 1, kProbabilityDecimals)});
+                  number(doc.diagnosis.infected_probability, 1, kProbabilityDecimals), ""});
   for (const LeafTraits& leaf : t.leaves) {
     const TraitsLeafDiagnosis* diagnosed = leafDiagnosis(doc.diagnosis, leaf.index);
     rows.push_back({m.id, p.id, p.batch, p.treatment, dai, m.created, "leaf", std::to_string(leaf.index), "", "", "",
@@ -57,7 +66,8 @@ std::vector<std::vector<std::string>> traitTableRows(const SessionManifest& m, c
                     number(leaf.area_m2, kMm2PerM2, 0), number(leaf.inclination_rad, kDegPerRad, 1),
                     number(leaf.azimuth_rad, kDegPerRad, 1), std::to_string(leaf.points),
                     diagnosed ? diagnosed->call : "",
-                    number(diagnosed ? diagnosed->probability : std::nullopt, 1, kProbabilityDecimals)});
+                    number(diagnosed ? diagnosed->probability : std::nullopt, 1, kProbabilityDecimals),
+                    colourOnlyCell(diagnosed)});
   }
   return rows;
 }

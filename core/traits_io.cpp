@@ -125,7 +125,7 @@ ordered_json diagnosisToJson(const TraitsDiagnosis& d) {
     e["probability"] = l.probability ? ordered_json(*l.probability) : ordered_json(nullptr);
     if (l.probability) {
       e["call"] = l.call;
-      if (l.leaf_colour_only) e["leaf_colour_only"] = true;
+      if (l.leaf_colour_only.value_or(false)) e["leaf_colour_only"] = true;
       ++diagnosed;
     } else {
       e["error"] = l.error;

@@ -26,8 +26,9 @@ struct TraitsLeafDiagnosis {
   std::string call;   ///< "positive", "negative" or "uncertain"; "" when not diagnosed
   std::string error;  ///< why not diagnosed
   /// Called without texture windows, from the whole-leaf colour alone (the leaf was too
-  /// narrow for one): key "leaf_colour_only", written only when true.
-  bool leaf_colour_only = false;
+  /// narrow for one): key "leaf_colour_only", written only when true. Empty: unknown (read
+  /// from a trait database row stored before its schema 3).
+  std::optional<bool> leaf_colour_only = false;
 };
 
 /// The "diagnosis" block of traits.json.

@@ -21,10 +21,11 @@ head -1 "$tmp/traits.csv" | grep -q "leaf_length_mm" || fail "CSV header lacks u
 [ "$(grep -c ',plant,' "$tmp/traits.csv")" -eq 2 ] || fail "CSV should have one plant row per session"
 grep -q ',leaf,' "$tmp/traits.csv" || fail "CSV has no leaf rows"
 # The diagnosis columns come last (readers by position keep working); the sessions were never
-# diagnosed, so each plant row says not_run with no probability.
-head -1 "$tmp/traits.csv" | grep -q ',leaf_points,diagnosis_call,infected_probability$' ||
+# diagnosed, so each plant row says not_run with no probability and no basis.
+head -1 "$tmp/traits.csv" |
+  grep -q ',leaf_points,diagnosis_call,infected_probability,diagnosis_colour_only$' ||
   fail "CSV header does not end with the diagnosis columns: $(head -1 "$tmp/traits.csv")"
-[ "$(grep -c ',plant,.*,not_run,$' "$tmp/traits.csv")" -eq 2 ] || fail "plant rows should say not_run"
+[ "$(grep -c ',plant,.*,not_run,,$' "$tmp/traits.csv")" -eq 2 ] || fail "plant rows should say not_run"
 
 "$cli" evaluate "$tmp/sessions" > "$tmp/eval.txt" || fail "evaluate failed"
 grep -q "leaf recall" "$tmp/eval.txt" || fail "evaluate printed no accuracy table"

@@ -195,8 +195,8 @@ TEST(TraitObservations, ExportedDiagnosesGiveTheEffectTestWithoutLabels) {
   // Never diagnosed (every plant row not_run): no source, so the caller asks for labels.
   for (auto& s : sessions) {
     for (auto& row : s) {
-      row[row.size() - 2] = row[6] == "plant" ? "not_run" : "";
-      row.back() = "";
+      row[18] = row[6] == "plant" ? "not_run" : "";  // diagnosis_call
+      row[19] = "";                                   // infected_probability
     }
   }
   auto undiagnosed = traitObservations(table(sessions), traitSelection("stem_height").value());

@@ -80,7 +80,7 @@ TEST(TraitStore, ExportEqualsTheTraitTableOfTheSameSessions) {
   TempDir tmp("store");
   // Imported out of time order, two at the same time: the export sorts by creation, then id.
   const fs::path late =
-      writeProcessedSession(tmp.path(), {"12B", "2", "2026-12-15T08:00:00Z", 4, 2});
+      writeProcessedSession(tmp.path(), {"12B", "2", "2026-12-15T08:00:00Z", 4, 2, true, true});
   const fs::path early =
       writeProcessedSession(tmp.path(), {"11A", "1", "2026-12-14T10:03:22Z", 3, 1, true});
   const fs::path tie =
@@ -103,6 +103,8 @@ TEST(TraitStore, ExportEqualsTheTraitTableOfTheSameSessions) {
   EXPECT_EQ((*rows)[3][18], "positive");  // 11A's plant row, after 10C's plant and two leaves
   EXPECT_EQ((*rows)[4][18], "positive");  // its leaf 1
   EXPECT_EQ((*rows)[0][18], "not_run");   // 10C, never diagnosed
+  EXPECT_EQ((*rows)[4][20], "false");     // 11A's leaf 1, from texture windows
+  EXPECT_EQ((*rows)[8][20], "true");      // 12B's leaf 1, from its colour alone
 
   // A new connection (the GUI's, tomorrow's) reads the same.
   store = TraitStore::open(tmp.path() / "traits.sqlite");

@@ -333,9 +333,9 @@ TEST_P(TraitStoreBackends, Version1DatabaseIsMigratedInPlaceKeepingItsRows) {
     return r;
   };
   const Rows v1_rows = {
-      row({"plant", "", "2", "125.0", "250.0", "", "", "", "", "", "", "", "", ""}),
-      row({"leaf", "1", "", "", "", "", "500.0", "30.0", "2500", "14.3", "57.3", "700", "", ""}),
-      row({"leaf", "2", "", "", "", "", "", "", "", "", "", "650", "", ""})};
+      row({"plant", "", "2", "125.0", "250.0", "", "", "", "", "", "", "", "", "", ""}),
+      row({"leaf", "1", "", "", "", "", "500.0", "30.0", "2500", "14.3", "57.3", "700", "", "", ""}),
+      row({"leaf", "2", "", "", "", "", "", "", "", "", "", "650", "", "", ""})};
   {
     auto store = TraitStore::open(location_);
     ASSERT_TRUE(store.ok()) << store.error().message;
@@ -345,12 +345,12 @@ TEST_P(TraitStoreBackends, Version1DatabaseIsMigratedInPlaceKeepingItsRows) {
   }
   EXPECT_EQ(numberAt(location_, version_sql), kTraitStoreSchemaVersion);
   EXPECT_EQ(columnCount(location_, "plant_traits"), 9 + 2);
-  EXPECT_EQ(columnCount(location_, "leaf_traits"), 10 + 2);
+  EXPECT_EQ(columnCount(location_, "leaf_traits"), 10 + 3);
 
   // Migrated once: it opens again as it is, and a session imported now keeps its diagnosis
   // beside the old one's empty cells.
   const fs::path diagnosed =
-      writeProcessedSession(tmp_.path(), {"12B", "1", "2026-12-15T08:00:00Z", 2, 1, true});
+      writeProcessedSession(tmp_.path(), {"12B", "1", "2026-12-15T08:00:00Z", 2, 1, true, true});
   {
     auto store = TraitStore::open(location_);
     ASSERT_TRUE(store.ok()) << store.error().message;
@@ -361,6 +361,7 @@ TEST_P(TraitStoreBackends, Version1DatabaseIsMigratedInPlaceKeepingItsRows) {
   const Rows after = exportAll(location_);
   EXPECT_EQ(after, expected);
   EXPECT_EQ(after[3][18], "positive");
+  EXPECT_EQ(after[4][20], "true");  // its leaf 1, called from its colour alone
 
   // A migration that fails half way (this database already has one of the new columns, so the
   // third ALTER fails) changes nothing: same version, no added column, the rows still there.
@@ -369,12 +370,34 @@ TEST_P(TraitStoreBackends, Version1DatabaseIsMigratedInPlaceKeepingItsRows) {
                         : "ALTER TABLE leaf_traits ADD COLUMN diagnosis_call text;");
   auto failed = TraitStore::open(half);
   ASSERT_FALSE(failed.ok());
-  EXPECT_NE(failed.error().message.find("migrate the schema from version 1 to 2"),
+  EXPECT_NE(failed.error().message.find("migrate the schema from version 1 to 3"),
             std::string::npos)
       << failed.error().message;
   EXPECT_EQ(numberAt(half, version_sql), 1);
   EXPECT_EQ(columnCount(half, "plant_traits"), 9);
   EXPECT_EQ(numberAt(half, "SELECT count(*) FROM leaf_traits"), 2);
+
+  // A database as schema 2 left it, leaf 1 diagnosed: its call and probability are kept, and
+  // whether that call came from the leaf's colour alone is unknown (an empty cell).
+  const std::string v2 = newLocation("_v2");
+  const std::string real = sqlite ? "REAL" : "double precision";
+  std::string to_v2;
+  for (const char* table : {"plant_traits", "leaf_traits"}) {
+    to_v2 += std::string("ALTER TABLE ") + table + " ADD COLUMN diagnosis_call TEXT;" +
+             "ALTER TABLE " + table + " ADD COLUMN infected_probability " + real + ";" +
+             "UPDATE " + table + " SET diagnosis_call = 'negative', infected_probability = 0.25;";
+  }
+  to_v2 += "DELETE FROM leaf_traits WHERE leaf_index = 2;";
+  to_v2 += sqlite ? "PRAGMA user_version=2;" : "UPDATE phenoarm_trait_store SET schema_version = 2;";
+  createV1(v2, to_v2);
+  Rows v2_rows = {v1_rows[0], v1_rows[1]};
+  for (auto& r : v2_rows) {
+    r[18] = "negative";
+    r[19] = "0.250";
+  }
+  EXPECT_EQ(exportAll(v2), v2_rows);
+  EXPECT_EQ(numberAt(v2, version_sql), kTraitStoreSchemaVersion);
+  EXPECT_EQ(columnCount(v2, "leaf_traits"), 10 + 3);
 }
 
 /// The IEEE bits of `v` as PostgreSQL's float8send writes them (big-endian), in hex; empty
@@ -404,7 +427,7 @@ TEST(TraitStorePostgres, SameSessionsGiveTheSameExportAsSqlite) {
       writeProcessedSession(tmp.path(), {"b7", "1", "2026-12-14T10:03:22Z", 3, 1, true});
   const fs::path c3 = writeProcessedSession(tmp.path(), {"C3", "1", "2026-12-14T10:03:22Z", 2, 3});
   const fs::path late =
-      writeProcessedSession(tmp.path(), {"12B", "2", "2026-12-15T08:00:00Z", 4, 2});
+      writeProcessedSession(tmp.path(), {"12B", "2", "2026-12-15T08:00:00Z", 4, 2, true, true});
   const std::vector<fs::path> sessions = {late, b7, *sim, c3};
 
   const std::string sqlite = (tmp.path() / "traits.sqlite").string();

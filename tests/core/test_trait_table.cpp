@@ -56,11 +56,13 @@ TEST(TraitTable, OneRowPerPlantAndPerLeafWithUnitsInTheHeader) {
 
 TEST(TraitTable, DiagnosisColumnsComeLastWithThePlantsCallAndEachImagedLeafs) {
   const auto& columns = traitTableColumns();
-  ASSERT_EQ(columns.size(), 20u);
-  // Appended: the 18 columns readers by position know keep their places.
+  ASSERT_EQ(columns.size(), 21u);
+  // Appended: the 18 columns readers by position know keep their places, then the two of
+  // version 1 of the diagnosis.
   EXPECT_EQ(columns[17], "leaf_points");
   EXPECT_EQ(columns[18], "diagnosis_call");
   EXPECT_EQ(columns[19], "infected_probability");
+  EXPECT_EQ(columns[20], "diagnosis_colour_only");
 
   SessionManifest m;
   m.id = "s1";
@@ -75,6 +77,7 @@ TEST(TraitTable, DiagnosisColumnsComeLastWithThePlantsCallAndEachImagedLeafs) {
   for (std::size_t r = 1; r < 4; ++r) {
     EXPECT_EQ(rows[r][18], "") << r;
     EXPECT_EQ(rows[r][19], "") << r;
+    EXPECT_EQ(rows[r][20], "") << r;
   }
 
   // Diagnosed from two images: leaf 3's (twice: the first counts) and leaf 1's, which could
@@ -88,6 +91,7 @@ TEST(TraitTable, DiagnosisColumnsComeLastWithThePlantsCallAndEachImagedLeafs) {
   TraitsLeafDiagnosis leaf3_again = leaf3;
   leaf3_again.probability = 0.2;
   leaf3_again.call = "negative";
+  leaf3_again.leaf_colour_only = true;
   TraitsLeafDiagnosis leaf1;
   leaf1.leaf_index = 1;
   leaf1.error = "no leaf in the image";
@@ -101,6 +105,12 @@ TEST(TraitTable, DiagnosisColumnsComeLastWithThePlantsCallAndEachImagedLeafs) {
   EXPECT_EQ(rows[2][18], "");  // leaf 2: not imaged
   EXPECT_EQ(rows[3][18], "positive");
   EXPECT_EQ(rows[3][19], "0.917");
+  EXPECT_EQ(rows[0][20], "");  // the plant's call has no basis of its own
+  EXPECT_EQ(rows[1][20], "");
+  EXPECT_EQ(rows[2][20], "");
+  EXPECT_EQ(rows[3][20], "false");  // from texture windows
+  doc.diagnosis.per_leaf[1].leaf_colour_only = true;
+  EXPECT_EQ(traitTableRows(m, doc)[3][20], "true");
 }
 
 TEST(TraitTable, UnterminatedQuoteIsAnError) {

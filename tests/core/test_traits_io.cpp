@@ -129,8 +129,8 @@ TEST(TraitsIo, DiagnosisBlockAsDiagnoseWritesItReadsBackAndSurvivesARewrite) {
   ASSERT_EQ(back->diagnosis.per_leaf.size(), 2u);
   EXPECT_EQ(back->diagnosis.per_leaf[0].leaf_index, std::optional<int>(1));
   EXPECT_EQ(back->diagnosis.per_leaf[0].call, "positive");  // 0.8754 > 0.5 + 0.1
-  EXPECT_TRUE(back->diagnosis.per_leaf[0].leaf_colour_only);
-  EXPECT_FALSE(back->diagnosis.per_leaf[1].leaf_colour_only);
+  EXPECT_EQ(back->diagnosis.per_leaf[0].leaf_colour_only, std::optional<bool>(true));
+  EXPECT_EQ(back->diagnosis.per_leaf[1].leaf_colour_only, std::optional<bool>(false));
   EXPECT_EQ(written.at("diagnosis").at("per_leaf")[0].at("leaf_colour_only"), true);
   EXPECT_FALSE(written.at("diagnosis").at("per_leaf")[1].contains("leaf_colour_only"));
   EXPECT_FALSE(back->diagnosis.per_leaf[1].probability.has_value());

@@ -31,6 +31,8 @@ struct SessionSpec {
   /// A diagnosis as 'phenoarm-cli diagnose' records it: positive, leaf 1 diagnosed, leaf 2's
   /// image without a leaf, the others not imaged. Otherwise "not_run".
   bool diagnosed = false;
+  /// ... with leaf 1 called from its colour alone (too narrow for a texture window).
+  bool colour_only = false;
 };
 
 /// Writes session.json and results/traits.json under `root` as `phenoarm-cli process` leaves
@@ -83,6 +85,7 @@ inline fs::path writeProcessedSession(const fs::path& root, const SessionSpec& s
     leaf1.file = "images/leaf_01.png";
     leaf1.probability = 0.8754;
     leaf1.call = "positive";
+    leaf1.leaf_colour_only = s.colour_only;
     leaf2.leaf_index = 2;
     leaf2.file = "images/leaf_02.png";
     leaf2.error = "no leaf in the image";
