@@ -303,6 +303,33 @@ void raiseCollarForDetachedLeaves(const std::vector<Candidate>& cands, const Ste
   }
 }
 
+/// The whorl as one leaf, or as several where its geodesic skeleton from the top collar forks
+/// into branches that each grow min_branch_m beyond the fork and hold fragment_max_points
+/// points: the unfolding leaf and, beside its tip, the next one's (a grower counts both).
+std::vector<SegmentedLeaf> splitWhorl(const std::vector<Eigen::Vector3f>& pts, SegmentedLeaf whorl, double top_collar,
+                                      const SegmentationParams& p) {
+  std::vector<Eigen::Vector3f> wp;
+  std::vector<double> height;
+  for (std::size_t i : whorl.points) {
+    wp.push_back(pts[i]);
+    height.push_back(pts[i].z() - top_collar);
+  }
+  // The main branch comes first; smaller side branches stay with it.
+  std::vector<SegmentedLeaf> leaves(1, whorl);
+  leaves[0].points.clear();
+  for (const auto& part : splitGeodesicBranches(wp, height, p.branches)) {
+    const bool own = !leaves[0].points.empty() && part.size() >= p.fragment_max_points;
+    if (own) {
+      leaves.push_back(whorl);
+      leaves.back().points.clear();
+    }
+    Indices& into = own ? leaves.back().points : leaves[0].points;
+    for (std::size_t k : part) into.push_back(whorl.points[k]);
+  }
+  if (leaves.size() < 2) return {std::move(whorl)};
+  return leaves;
+}
+
 /// Robust: trunk trace, leaf clusters rooted by their skeletons, top collar, whorl.
 void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trusted, const Indices& mixed,
                    const SegmentationParams& p, StemLeafSegmentation& out) {
@@ -445,7 +472,12 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   // pixels: they count towards finding it (not towards its shape).
   std::size_t whorl_seen = whorl.points.size();
   for (std::size_t i : mixed) whorl_seen += pts[i].z() > top_collar + kWhorlAboveCollarM && trunk.contains(pts[i], p.trunk.slice_m);
-  if (whorl.points.size() >= p.min_whorl_trusted_points && whorl_seen >= p.min_leaf_points) out.leaves.push_back(std::move(whorl));
+  if (whorl.points.size() < p.min_whorl_trusted_points || whorl_seen < p.min_leaf_points) return;
+  if (p.split_whorl) {
+    for (SegmentedLeaf& leaf : splitWhorl(pts, whorl, top_collar, p)) out.leaves.push_back(std::move(leaf));
+  } else {
+    out.leaves.push_back(std::move(whorl));
+  }
 }
 
 /// The segmentation at the lengths of `params` as they are.

@@ -101,6 +101,11 @@ struct SegmentationParams {
   double min_unfolded_reach_m = 0.02;
   double min_unfolded_reach_radii = 4;
   double unfolded_max_elevation_rad = 0.96;
+  /// The whorl holds the unfolding leaf and, inside it, the next one, whose tip can show
+  /// beside it (the seg4maize real plants label both). Where the whorl's skeleton forks into
+  /// branches of at least `branches.min_branch_m` and fragment_max_points points, each branch
+  /// is a whorl leaf of its own (simulated whorls never fork: bench-pipeline is unchanged).
+  bool split_whorl = true;
 };
 
 /// One segmented leaf.

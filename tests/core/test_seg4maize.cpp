@@ -242,7 +242,8 @@ TEST(Seg4MaizeRealPlants, TallPlantsAreSegmentedAtTheDesignHeight) {
     const StemLeafSegmentation seg = segmentStemLeaves(plant->points, 0.0);
     EXPECT_GT(seg.length_scale, 2.5) << name;
     const auto score = scoreOrganSegmentation(plant->truth_labels, seg.labels);
-    // Measured (bench-seg4maize): one leaf short on each, the top leaves merged in the whorl.
+    // Measured (bench-seg4maize): exact on plants 23 and 27, plant 28 one leaf short (two of
+    // its top leaves merged in the whorl).
     EXPECT_LE(std::abs(score.predicted_leaves - score.truth_leaves), 1) << name;
     EXPECT_GE(score.organ_accuracy, 0.8) << name;
     // At the seedlings' lengths their leaves break into pieces: 13 to 26 were counted.
@@ -251,6 +252,22 @@ TEST(Seg4MaizeRealPlants, TallPlantsAreSegmentedAtTheDesignHeight) {
     const auto unscaled =
         scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, as_is).labels);
     EXPECT_GE(unscaled.predicted_leaves - unscaled.truth_leaves, 3) << name;
+  }
+}
+
+TEST(Seg4MaizeRealPlants, AForkedWhorlCountsAsTwoLeaves) {
+  SKIP_WITHOUT_REAL_PLANTS();
+  // The four plants whose whorl forks into the unfolding leaf and the next one's tip (a 0.25 m
+  // seedling and three tall plants): each exact, and one leaf short with the whorl kept whole.
+  for (const std::string name : {"plant_7", "plant_23", "plant_25", "plant_27"}) {
+    auto plant = loadSeg4MaizePlant(realDataDir() / name);
+    ASSERT_TRUE(plant) << plant.error().message;
+    const auto split = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0).labels);
+    EXPECT_EQ(split.predicted_leaves, split.truth_leaves) << name;
+    SegmentationParams whole;
+    whole.split_whorl = false;
+    const auto kept = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, whole).labels);
+    EXPECT_EQ(kept.predicted_leaves, kept.truth_leaves - 1) << name;
   }
 }
 

@@ -128,6 +128,44 @@ TEST(StemLeafSegmentation, RobustCountsALeafUnfoldedAboveTheTopCollar) {
   EXPECT_EQ(segmentStemLeaves(pts, kSoil, lumped).leaves.size(), 3u);
 }
 
+TEST(StemLeafSegmentation, AForkedWhorlIsTheUnfoldingLeafAndTheNextOne) {
+  // The seedling's upright whorl, and beside it the next leaf's tip: from the same base it
+  // leans the other way and parts from the whorl within its first 20 mm.
+  auto pts = analyticSeedling(1.5);
+  const auto whorl_leaf = [&](double azimuth, double elevation, double length) {
+    return fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), azimuth, elevation, elevation - 0.2,
+                          length, 0.006, 0.003, 0.001);
+  };
+  fx::append(pts, whorl_leaf(-0.5 * kPiTest, 1.3, 0.09));
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, analyticParams());
+  ASSERT_EQ(seg.leaves.size(), 4u);
+  EXPECT_FALSE(seg.leaves[1].whorl);
+  EXPECT_TRUE(seg.leaves[2].whorl);
+  EXPECT_TRUE(seg.leaves[3].whorl);
+  // Each whorl leaf lies on its own side of the stem (y > 0 the first ribbon, y < 0 the new),
+  // but for a few points where they part.
+  std::vector<bool> on_plus_side;
+  for (std::size_t k : {2u, 3u}) {
+    std::size_t pos = 0, far = 0;
+    for (std::size_t i : seg.leaves[k].points) {
+      if (std::abs(pts[i].y()) < 0.007) continue;  // near the stem they run together
+      ++far;
+      pos += pts[i].y() > 0;
+    }
+    ASSERT_GT(far, 20u) << k;
+    EXPECT_GE(std::max(pos, far - pos), 9 * far / 10) << k << ": " << pos << " of " << far << " on the +y side";
+    on_plus_side.push_back(2 * pos > far);
+  }
+  EXPECT_NE(on_plus_side[0], on_plus_side[1]);
+  EXPECT_NEAR(*seg.stem_top_z, kTopCollar, 0.006);
+  // As one whorl when the fork is not split.
+  SegmentationParams one = analyticParams();
+  one.split_whorl = false;
+  EXPECT_EQ(segmentStemLeaves(pts, kSoil, one).leaves.size(), 3u);
+  // A whorl that does not fork stays one leaf.
+  EXPECT_EQ(segmentStemLeaves(analyticSeedling(1.5), kSoil, analyticParams()).leaves.size(), 3u);
+}
+
 TEST(StemLeafSegmentation, APlantTallerThanTheDesignHeightIsSegmentedAtThatHeight) {
   // The seedling grown four times (stem 20 mm across, 1 m tall), its samples 12 mm apart as
   // a scanner sees a large plant: farther apart than the 8 mm cluster linkage.
