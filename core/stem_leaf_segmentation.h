@@ -26,7 +26,8 @@ enum class SegmentationMethod {
   /// the Euclidean clusters around it, each rooted at the stem by its skeleton extended to
   /// the stem surface. The top collar is the highest base of a leaf that leaves the stem
   /// sideways; the column above it, and steep or short clusters leaning out of it, are the
-  /// whorl; longer flat clusters above it are unfolded leaves of their own.
+  /// whorl; longer flat clusters above it are unfolded leaves of their own, and a whorl that
+  /// forks is two leaves (split_whorl).
   Robust,
 };
 
