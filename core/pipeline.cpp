@@ -94,7 +94,6 @@ Result<PipelineOutput> runPipeline(const LoadedSession& session, const PipelineP
   progress.report(0.5, "segmenting stem and leaves");
   const double soil = crop.soil_found ? crop.soil_height_m : session.manifest.workspace.table_height_m;
   StemLeafSegmentation segmentation = segmentStemLeaves(plant, soil, params.segmentation);
-  addWarnings(warnings, "segmentation", segmentation.warnings);
   timer.lap("segmentation");
   if (progress.cancelled()) return cancelled();
 

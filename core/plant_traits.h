@@ -20,7 +20,7 @@ struct LeafTraits {
   std::optional<double> inclination_rad;  ///< base-to-tip chord above the horizontal
   std::optional<double> azimuth_rad;      ///< base-to-tip chord direction, atan2(y, x) in base
   std::size_t points = 0;                 ///< cloud points assigned to the leaf
-  bool whorl = false;  ///< the unfolding top leaf (rolled, upright), not a collared leaf
+  bool whorl = false;  ///< an unfolding top leaf (rolled, upright), not a collared leaf
   Eigen::Vector3d base_base = Eigen::Vector3d::Zero();
   Eigen::Vector3d tip_base = Eigen::Vector3d::Zero();
   Eigen::Vector3d center_base = Eigen::Vector3d::Zero();  ///< skeleton midpoint by arc length

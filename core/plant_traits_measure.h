@@ -72,7 +72,8 @@ std::vector<Eigen::Vector3d> viewOrigins(const SessionManifest& manifest);
 /// silhouette diameter, and may be empty. `view_samples`, when given, are every sample of the
 /// views before any filter (mixed pixels included) for the silhouette: the flying-pixel
 /// filter deletes the stem's edge pixels, which made silhouettes ~1.8 mm narrow. A trait
-/// that cannot be measured stays empty with the reason in `warnings`. Never fails; re-entrant.
+/// that cannot be measured stays empty with the reason in `warnings`, which start with the
+/// segmentation's own. Never fails; re-entrant.
 PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentation& segmentation,
                                const std::vector<Eigen::Vector3d>& view_origins_base,
                                const TraitsParams& params = {},

@@ -304,7 +304,7 @@ void raiseCollarForDetachedLeaves(const std::vector<Candidate>& cands, const Ste
 }
 
 /// The whorl as one leaf, or as several where its geodesic skeleton from the top collar forks
-/// into branches that each grow min_branch_m beyond the fork and hold fragment_max_points
+/// into side branches that grow min_branch_m beyond the fork and hold fragment_max_points
 /// points: the unfolding leaf and, beside its tip, the next one's (a grower counts both).
 std::vector<SegmentedLeaf> splitWhorl(const std::vector<Eigen::Vector3f>& pts, SegmentedLeaf whorl, double top_collar,
                                       const SegmentationParams& p) {
@@ -536,12 +536,16 @@ StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_hei
   if (params.design_plant_height_m <= 0 || height <= params.design_plant_height_m) {
     return segmentAtDesignScale(cloud, soil_height_m, params);
   }
-  // Shrink about the soil below the origin, segment, and grow what was found back.
+  // Shrink about the soil below the origin, segment, and grow what was found back. The
+  // sensor's noise and edge widening are what they are at any plant size.
   const double k = height / params.design_plant_height_m;
+  SegmentationParams shrunk_params = params;
+  shrunk_params.soil_margin_m /= k;
+  shrunk_params.trunk.width_bias_m /= k;
   const Eigen::Vector3d origin(0, 0, soil_height_m);
   MergedCloud shrunk = cloud;
   for (Eigen::Vector3f& p : shrunk.points_base) p = (origin + (p.cast<double>() - origin) / k).cast<float>();
-  StemLeafSegmentation out = segmentAtDesignScale(shrunk, soil_height_m, params);
+  StemLeafSegmentation out = segmentAtDesignScale(shrunk, soil_height_m, shrunk_params);
   const auto grow = [&](const Eigen::Vector3d& p) { return Eigen::Vector3d(origin + (p - origin) * k); };
   if (out.stem) {
     out.stem->point_base = grow(out.stem->point_base);

@@ -27,7 +27,7 @@ enum class SegmentationMethod {
   /// the stem surface. The top collar is the highest base of a leaf that leaves the stem
   /// sideways; the column above it, and steep or short clusters leaning out of it, are the
   /// whorl; longer flat clusters above it are unfolded leaves of their own, and a whorl that
-  /// forks is two leaves (split_whorl).
+  /// forks is a leaf per branch (split_whorl).
   Robust,
 };
 
@@ -44,7 +44,9 @@ struct SegmentationParams {
   /// frames up to about 0.5 m). A taller plant (99 % of its points below its height) is
   /// segmented as its likeness shrunk to this height about the soil, so its organs keep the
   /// proportions to these lengths; what was found is grown back (length_scale in the result).
-  /// 0 turns this off.
+  /// The sensor's lengths (soil_margin_m, trunk.width_bias_m) are not scaled, and neither is
+  /// measurePlantTraits, which measures the grown-back organs with its own lengths. 0 turns
+  /// this off.
   double design_plant_height_m = 0.5;
   double cluster_tolerance_m = 0.008;  ///< Euclidean clustering linkage distance
   std::size_t min_leaf_points = 6;     ///< smaller clusters are noise
@@ -104,16 +106,20 @@ struct SegmentationParams {
   double unfolded_max_elevation_rad = 0.96;
   /// The whorl holds the unfolding leaf and, inside it, the next one, whose tip can show
   /// beside it (the seg4maize real plants label both). Where the whorl's skeleton forks into
-  /// branches of at least `branches.min_branch_m` and fragment_max_points points, each branch
-  /// is a whorl leaf of its own (simulated whorls never fork: bench-pipeline is unchanged).
+  /// side branches of at least `branches.min_branch_m` and fragment_max_points points, each
+  /// is a whorl leaf of its own beside the main branch, which keeps the smaller side branches
+  /// (simulated whorls never fork: bench-pipeline is unchanged).
   bool split_whorl = true;
 };
 
 /// One segmented leaf.
 struct SegmentedLeaf {
-  int index = 0;                  ///< 1-based, bottom to top by base height; label leafLabel(index)
+  /// 1-based, bottom to top by base height, whorl leaves last; label leafLabel(index)
+  int index = 0;
   std::vector<std::size_t> points;  ///< indices into the input cloud (trusted points only)
-  bool whorl = false;             ///< the unfolding top leaf, leaving the stem along its axis
+  /// The unfolding top leaf, leaving the stem along its axis (or, when the whorl forks, each
+  /// of its branches: see split_whorl)
+  bool whorl = false;
   Eigen::Vector3d base_base = Eigen::Vector3d::Zero();  ///< estimated collar (see Robust)
   /// Robust: the midrib traced through the leaf's points (traceLeafMidrib with
   /// SegmentationParams::skeleton), before cutting at the stem and completing base and tip;
@@ -145,7 +151,8 @@ struct StemLeafSegmentation {
 /// Only `points_base` and, when present, `confidence` of the cloud are used.
 ///
 /// Never fails: an empty cloud, no stem or no leaves give an empty result with a warning
-/// saying what was not found. Deterministic and re-entrant.
+/// saying what was not found (a plant taller than design_plant_height_m gets one saying it
+/// was segmented shrunk). Deterministic and re-entrant.
 StemLeafSegmentation segmentStemLeaves(const MergedCloud& cloud, double soil_height_m,
                                        const SegmentationParams& params = {});
 

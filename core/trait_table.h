@@ -13,10 +13,11 @@ namespace phenoarm::core {
 
 /// The columns of the tidy trait table, units in the names. One row per plant
 /// (level "plant", leaf columns empty) and one per leaf (level "leaf", plant columns empty);
-/// an unmeasured trait is an empty cell. The last two, diagnosis_call and
-/// infected_probability, are traits.json's diagnosis: on the plant row the session's call
-/// ("positive", "negative", "uncertain" or "not_run") and probability (empty when not run);
-/// on a leaf row that leaf's image's (leafDiagnosis), both empty when no image of the leaf
+/// an unmeasured trait is an empty cell. The last three, diagnosis_call,
+/// infected_probability and diagnosis_colour_only, are traits.json's diagnosis: on the plant
+/// row the session's call ("positive", "negative", "uncertain" or "not_run") and probability
+/// (empty when not run); on a leaf row that leaf's image's (leafDiagnosis), and whether it was
+/// called from the leaf's colour alone ("true" / "false"), all empty when no image of the leaf
 /// was diagnosed.
 const std::vector<std::string>& traitTableColumns();
 

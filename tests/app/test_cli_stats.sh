@@ -54,7 +54,7 @@ set -e
 grep -q -- "--labels" "$tmp/nolab.err" || fail "the message does not say to pass --labels"
 grep -q "^B1 *mock" "$tmp/nolab.txt" || fail "statistics missing without labels"
 
-# The same table as exported with diagnoses (the last two columns): the plant rows' calls
+# A table with the two diagnosis columns appended by hand: the plant rows' calls
 # match the ELISA labels, so without labels the same effect is found. Each leaf row carries
 # the opposite call: a leaf image's call must not override the session's.
 awk -F, -v OFS=, 'NR == 1 { print $0, "diagnosis_call", "infected_probability"; next }

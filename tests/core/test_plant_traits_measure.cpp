@@ -346,5 +346,21 @@ TEST(PlantTraitsMeasure, SimulatedV4PlantNearTruth) {
   EXPECT_NEAR(*t.stem_diameter_m, truth.stem_diameter_m, 0.004);
 }
 
+TEST(PlantTraitsMeasure, TheSegmentationsWarningsAreReportedOnce) {
+  core::testing::TempDir dir("traits_warn");
+  const auto c = core::testing::simulateCase(
+      core::testing::simParams(devices::sim::GrowthStage::V2), 5, dir.path());
+  NullProgress quiet;
+  PipelineParams params;
+  params.segmentation.design_plant_height_m = 0.05;  // the seedling is "tall": one warning
+  const auto out = runPipeline(c.session, params, quiet);
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  const auto& w = out->traits.traits.warnings;
+  const auto shrunk = std::count_if(w.begin(), w.end(), [](const std::string& s) {
+    return s.find("segmented shrunk") != std::string::npos;
+  });
+  EXPECT_EQ(shrunk, 1);
+}
+
 }  // namespace
 }  // namespace phenoarm::core

@@ -189,6 +189,8 @@ TEST(StemLeafSegmentation, APlantTallerThanTheDesignHeightIsSegmentedAtThatHeigh
   EXPECT_NEAR(*seg.stem_top_z, kSoil + kGrowth * (kTopCollar - kSoil), kGrowth * 0.006);
   EXPECT_NEAR(seg.leaves[0].base_base.z(), kSoil + kGrowth * (kLowerCollar - kSoil), kGrowth * 0.006);
   EXPECT_NEAR(seg.stem->radius_m, kGrowth * kStemRadius, kGrowth * 0.002);
+  EXPECT_NEAR(seg.stem->point_base.z(), kSoil, 1e-6);
+  EXPECT_LT(std::hypot(seg.stem->point_base.x() - 0.8 * kGrowth, seg.stem->point_base.y()), kGrowth * 0.003);
   ASSERT_FALSE(seg.leaves[0].midrib_base.empty());
   EXPECT_GT(seg.leaves[0].midrib_base.back().x(), 0.8 * kGrowth + 0.1) << "the leaf reaches out";
 
