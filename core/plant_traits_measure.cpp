@@ -362,9 +362,13 @@ PlantTraits measurePlantTraits(const MergedCloud& cloud, const StemLeafSegmentat
     const Eigen::Vector3d chord = lt.tip_base - lt.base_base;
     lt.inclination_rad = std::atan2(chord.z(), chord.head<2>().norm());
     lt.azimuth_rad = std::atan2(chord.y(), chord.x());
-    const WidthProfile prof =
-        widthProfile(lpd, poly, skel->length_m, params.width_slice_m, params.width_edge_allowance_m,
-                     params.width_from_fraction);
+    std::vector<Eigen::Vector3d> clear_of_soil;
+    for (const Eigen::Vector3d& q : lpd) {
+      if (q.z() >= seg.soil_height_m + params.width_soil_clearance_m) clear_of_soil.push_back(q);
+    }
+    const WidthProfile prof = widthProfile(clear_of_soil.empty() ? lpd : clear_of_soil, poly, skel->length_m,
+                                           params.width_slice_m, params.width_edge_allowance_m,
+                                           params.width_from_fraction);
     if (prof.max_width > 0) {
       lt.width_m = prof.max_width;
       lt.area_m2 = prof.area;

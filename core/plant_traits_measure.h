@@ -45,6 +45,14 @@ struct TraitsParams {
   /// 1000+ / 20000+), leaf width error median 15.1 / 14.6 -> 14.5 / 14.2 %, mean 34.0 / 33.8
   /// -> 24.7 / 24.8 % (0 = every slice; 0.25 and 0.4 gave a mean of 25.7 and 22.7 % on 1000+).
   double width_from_fraction = 0.3;
+  /// Leaf points lower than this above the soil do not shape the width or the area (its
+  /// slices there count as unseen), unless the whole leaf is that low: a drooping bottom
+  /// leaf's tip lies on the soil, where soil and pot-rim samples join it and widened it 1.5 to
+  /// 3 times. The length still counts them. bench-error-breakdown --plants 64 (seeds 1000+),
+  /// collared-leaf width |error| mean 24.6 % at 0, 22.5 at 0.008, 21.0 at 0.012, 18.8 at 0.02
+  /// (15.0 at 0.03, where 3 leaves lost their width); bench-pipeline --plants 320 --seed 20000
+  /// at 0.02: width mean 24.8 -> 20.2 %, area mean 32.7 -> 27.9 %, medians unchanged.
+  double width_soil_clearance_m = 0.02;
   /// Points within this distance of the leaf centre give its surface normal (local PCA).
   double normal_radius_m = 0.015;
   /// The stem diameter is measured over this fraction of the stem height around mid-height.

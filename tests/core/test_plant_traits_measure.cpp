@@ -182,6 +182,44 @@ TEST(PlantTraitsMeasure, WhatWidensTheBladesBaseIsNotItsWidth) {
   EXPECT_GT(*base_too.area_m2 / *blade.area_m2, 1.1);
 }
 
+// A bottom leaf drooping onto the soil: there soil samples a few millimetres above the
+// soil surface (above the segmentation's soil margin) join its tip.
+TEST(PlantTraitsMeasure, SoilSamplesAtADroopingTipDoNotWidenTheLeaf) {
+  const auto measure = [](const TraitsParams& params) {
+    std::vector<Eigen::Vector3f> pts =
+        fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
+    std::vector<Eigen::Vector3f> low =
+        fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.3, -1.2, 0.15, 0.006, 0.0015);
+    float tip_x = 0;
+    for (const Eigen::Vector3f& q : low) {
+      if (q.z() < kSoil + 0.006) continue;  // below the soil, or in its margin
+      pts.push_back(q);
+      if (q.z() < kSoil + 0.012) tip_x = std::max(tip_x, q.x());
+    }
+    // Soil 6 mm up, 40 mm across, under the last 30 mm of the tip.
+    for (double x = tip_x - 0.03; x <= tip_x + 0.005; x += 0.003) {
+      for (double y = -0.02; y <= 0.02; y += 0.003) pts.emplace_back(x, y, kSoil + 0.006);
+    }
+    fx::append(pts, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02,
+                                   0.003, 0.001));
+    fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest,
+                                   1.5, 1.3, 0.12, 0.006, 0.003, 0.001));
+    MergedCloud cloud;
+    cloud.points_base = pts;
+    const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+    const PlantTraits t = measurePlantTraits(cloud, seg, {}, params);
+    EXPECT_EQ(t.leaf_count, 3);
+    return t.leaves.empty() ? LeafTraits{} : t.leaves[0];
+  };
+  TraitsParams on_soil = analyticTraits();
+  on_soil.width_soil_clearance_m = 0;
+  const LeafTraits clear = measure(analyticTraits()), widened = measure(on_soil);
+  ASSERT_TRUE(clear.width_m && widened.width_m && clear.length_m && widened.length_m);
+  EXPECT_NEAR(*clear.width_m, 0.006, 0.002);
+  EXPECT_GT(*widened.width_m, 0.015);
+  EXPECT_EQ(*clear.length_m, *widened.length_m) << "the length still counts the low points";
+}
+
 // A stretch of blade the cameras did not see (15 mm, more than one 10 mm width slice) still
 // counts towards the area, at the width of the blade on either side of it.
 TEST(PlantTraitsMeasure, AnUnseenStretchOfBladeKeepsItsArea) {
