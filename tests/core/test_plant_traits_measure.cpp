@@ -149,24 +149,31 @@ TEST(PlantTraitsMeasure, NarrowBladeWidthIsNotTheRangeNoise) {
 // Points that widen a blade's base (the sheath, the stem, another leaf's base: here an 18 mm
 // wide flap over the first 15 mm of a 6 mm blade) do not set its width, the widest slice from
 // TraitsParams::width_from_fraction of the length on, nor widen its area.
+/// The seedling's stem, top collared leaf and whorl with `low_leaf` as its lower leaf,
+/// segmented and measured: that leaf's traits.
+LeafTraits lowLeafTraits(const std::vector<Eigen::Vector3f>& low_leaf, const TraitsParams& params) {
+  std::vector<Eigen::Vector3f> pts =
+      fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
+  fx::append(pts, low_leaf);
+  fx::append(pts, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02,
+                                 0.003, 0.001));
+  fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest,
+                                 1.5, 1.3, 0.12, 0.006, 0.003, 0.001));
+  MergedCloud cloud;
+  cloud.points_base = pts;
+  const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
+  const PlantTraits t = measurePlantTraits(cloud, seg, {}, params);
+  EXPECT_EQ(t.leaf_count, 3);
+  EXPECT_TRUE(!t.leaves.empty() && t.leaves[0].width_m && t.leaves[0].area_m2);
+  return t.leaves.empty() ? LeafTraits{} : t.leaves[0];
+}
+
 TEST(PlantTraitsMeasure, WhatWidensTheBladesBaseIsNotItsWidth) {
   const auto measure = [](bool flap, const TraitsParams& params) {
-    std::vector<Eigen::Vector3f> pts =
-        fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
-    fx::append(pts, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.006, 0.0015));
+    auto low = fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, -0.3, 0.15, 0.006, 0.0015);
     if (flap)
-      fx::append(pts, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, 0.6, 0.015, 0.018, 0.0015));
-    fx::append(pts, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02,
-                                   0.003, 0.001));
-    fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest,
-                                   1.5, 1.3, 0.12, 0.006, 0.003, 0.001));
-    MergedCloud cloud;
-    cloud.points_base = pts;
-    const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
-    const PlantTraits t = measurePlantTraits(cloud, seg, {}, params);
-    EXPECT_EQ(t.leaf_count, 3);
-    EXPECT_TRUE(!t.leaves.empty() && t.leaves[0].width_m && t.leaves[0].area_m2);
-    return t.leaves.empty() ? LeafTraits{} : t.leaves[0];
+      fx::append(low, fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.7, 0.6, 0.015, 0.018, 0.0015));
+    return lowLeafTraits(low, params);
   };
   TraitsParams every_slice = analyticTraits();
   every_slice.width_from_fraction = 0;
@@ -186,30 +193,19 @@ TEST(PlantTraitsMeasure, WhatWidensTheBladesBaseIsNotItsWidth) {
 // soil surface (above the segmentation's soil margin) join its tip.
 TEST(PlantTraitsMeasure, SoilSamplesAtADroopingTipDoNotWidenTheLeaf) {
   const auto measure = [](const TraitsParams& params) {
-    std::vector<Eigen::Vector3f> pts =
-        fx::cylinderFront(0.8, 0.0, kStemRadius, kSoil + 0.01, kTopCollar, 0.003, 0.001);
-    std::vector<Eigen::Vector3f> low =
-        fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.3, -1.2, 0.15, 0.006, 0.0015);
+    std::vector<Eigen::Vector3f> low;
     float tip_x = 0;
-    for (const Eigen::Vector3f& q : low) {
+    for (const Eigen::Vector3f& q :
+         fx::ribbonLeaf(stemSurface(0.0, 0.17), 0.0, 0.3, -1.2, 0.15, 0.006, 0.0015)) {
       if (q.z() < kSoil + 0.006) continue;  // below the soil, or in its margin
-      pts.push_back(q);
+      low.push_back(q);
       if (q.z() < kSoil + 0.012) tip_x = std::max(tip_x, q.x());
     }
     // Soil 6 mm up, 40 mm across, under the last 30 mm of the tip.
     for (double x = tip_x - 0.03; x <= tip_x + 0.005; x += 0.003) {
-      for (double y = -0.02; y <= 0.02; y += 0.003) pts.emplace_back(x, y, kSoil + 0.006);
+      for (double y = -0.02; y <= 0.02; y += 0.003) low.emplace_back(x, y, kSoil + 0.006);
     }
-    fx::append(pts, fx::ribbonLeaf(stemSurface(kPiTest, kTopCollar), kPiTest, 0.9, 0.0, 0.20, 0.02,
-                                   0.003, 0.001));
-    fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, 0.0, kTopCollar + 0.003), 0.5 * kPiTest,
-                                   1.5, 1.3, 0.12, 0.006, 0.003, 0.001));
-    MergedCloud cloud;
-    cloud.points_base = pts;
-    const StemLeafSegmentation seg = segmentStemLeaves(cloud, kSoil, analyticParams());
-    const PlantTraits t = measurePlantTraits(cloud, seg, {}, params);
-    EXPECT_EQ(t.leaf_count, 3);
-    return t.leaves.empty() ? LeafTraits{} : t.leaves[0];
+    return lowLeafTraits(low, params);
   };
   TraitsParams on_soil = analyticTraits();
   on_soil.width_soil_clearance_m = 0;
