@@ -315,15 +315,13 @@ std::vector<SegmentedLeaf> splitWhorl(const std::vector<Eigen::Vector3f>& pts, S
     height.push_back(pts[i].z() - top_collar);
   }
   // The main branch comes first; smaller side branches stay with it.
-  std::vector<SegmentedLeaf> leaves(1, whorl);
-  leaves[0].points.clear();
+  SegmentedLeaf shell = whorl;
+  shell.points.clear();
+  std::vector<SegmentedLeaf> leaves(1, shell);
   for (const auto& part : splitGeodesicBranches(wp, height, p.branches)) {
     const bool own = !leaves[0].points.empty() && part.size() >= p.fragment_max_points;
-    if (own) {
-      leaves.push_back(whorl);
-      leaves.back().points.clear();
-    }
-    Indices& into = own ? leaves.back().points : leaves[0].points;
+    if (own) leaves.push_back(shell);
+    Indices& into = leaves[own ? leaves.size() - 1 : 0].points;
     for (std::size_t k : part) into.push_back(whorl.points[k]);
   }
   if (leaves.size() < 2) return {std::move(whorl)};

@@ -213,8 +213,9 @@ void LeafPanel::showDiagnosis(const core::TraitsDiagnosis& d) {
     const QString who =
         l.leaf_index ? tr("Leaf %1").arg(*l.leaf_index) : QString::fromStdString(l.file);
     const QString basis =
-        l.leaf_colour_only.value_or(false) ? tr(" (from the leaf's colour alone: too narrow for a texture window)")
-                           : QString();
+        l.leaf_colour_only.value_or(false)
+            ? tr(" (from the leaf's colour alone: too narrow for a texture window)")
+            : QString();
     lines << (l.probability ? tr("%1: %2%3").arg(who, callText(l.call, l.probability), basis)
                             : tr("%1: not diagnosed: %2").arg(who, QString::fromStdString(l.error)))
                  .toHtmlEscaped();
