@@ -328,6 +328,45 @@ std::vector<SegmentedLeaf> splitWhorl(const std::vector<Eigen::Vector3f>& pts, S
   return leaves;
 }
 
+/// The leaf whose lower part the trunk column took, where the column's top (the whorl as
+/// traced) is only a sliver of that leaf: at least half its points lie within the cluster
+/// linkage of the leaf, its highest point among them, and it holds under
+/// whorl_sliver_max_share of the leaf's point count.
+/// This happens where the youngest leaf has already opened and rises steeply from the top
+/// of the column: it is the plant's top leaf and there is no whorl of its own. Null
+/// otherwise (a whorl standing free of the leaves, or one with as many points of its own).
+SegmentedLeaf* leafTheWhorlLinesLowerPart(const std::vector<Eigen::Vector3f>& pts, const SegmentedLeaf& whorl,
+                                          const SegmentationParams& p, std::vector<SegmentedLeaf>& leaves) {
+  if (p.whorl_sliver_max_share <= 0 || leaves.empty()) return nullptr;
+  std::vector<Eigen::Vector3f> leaf_pts;
+  std::vector<std::size_t> owner;
+  for (std::size_t k = 0; k < leaves.size(); ++k) {
+    for (std::size_t i : leaves[k].points) {
+      leaf_pts.push_back(pts[i]);
+      owner.push_back(k);
+    }
+  }
+  const auto reach = static_cast<float>(p.cluster_tolerance_m);
+  const PointGrid grid(leaf_pts, reach);
+  const auto leafAgainst = [&](std::size_t i) {
+    float d2 = 0;
+    const int j = grid.nearest(pts[i], reach, d2);
+    return j < 0 ? leaves.size() : owner[static_cast<std::size_t>(j)];
+  };
+  std::vector<std::size_t> against(leaves.size() + 1, 0);
+  std::size_t top = whorl.points.front();
+  for (std::size_t i : whorl.points) {
+    ++against[leafAgainst(i)];
+    if (pts[i].z() > pts[top].z()) top = i;
+  }
+  const auto best = static_cast<std::size_t>(std::max_element(against.begin(), against.end() - 1) - against.begin());
+  const double n = static_cast<double>(whorl.points.size());
+  // A whorl of its own rises free of the leaves at its tip.
+  const bool lines_it = 2 * against[best] >= whorl.points.size() && leafAgainst(top) == best;
+  const bool sliver = n < p.whorl_sliver_max_share * static_cast<double>(leaves[best].points.size());
+  return lines_it && sliver ? &leaves[best] : nullptr;
+}
+
 /// Robust: trunk trace, leaf clusters rooted by their skeletons, top collar, whorl.
 void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trusted, const Indices& mixed,
                    const SegmentationParams& p, StemLeafSegmentation& out) {
@@ -471,6 +510,10 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   std::size_t whorl_seen = whorl.points.size();
   for (std::size_t i : mixed) whorl_seen += pts[i].z() > top_collar + kWhorlAboveCollarM && trunk.contains(pts[i], p.trunk.slice_m);
   if (whorl.points.size() < p.min_whorl_trusted_points || whorl_seen < p.min_leaf_points) return;
+  if (SegmentedLeaf* owner = leafTheWhorlLinesLowerPart(pts, whorl, p, out.leaves)) {
+    owner->points.insert(owner->points.end(), whorl.points.begin(), whorl.points.end());
+    return;
+  }
   if (p.split_whorl) {
     for (SegmentedLeaf& leaf : splitWhorl(pts, whorl, top_collar, p)) out.leaves.push_back(std::move(leaf));
   } else {

@@ -26,8 +26,9 @@ enum class SegmentationMethod {
   /// the Euclidean clusters around it, each rooted at the stem by its skeleton extended to
   /// the stem surface. The top collar is the highest base of a leaf that leaves the stem
   /// sideways; the column above it, and steep or short clusters leaning out of it, are the
-  /// whorl; longer flat clusters above it are unfolded leaves of their own, and a whorl that
-  /// forks is a leaf per branch (split_whorl).
+  /// whorl; longer flat clusters above it are unfolded leaves of their own, a whorl that
+  /// forks is a leaf per branch (split_whorl), and a whorl that is only a sliver lining the
+  /// top leaf is that leaf's lower part (whorl_sliver_max_share).
   Robust,
 };
 
@@ -110,6 +111,13 @@ struct SegmentationParams {
   /// is a whorl leaf of its own beside the main branch, which keeps the smaller side branches
   /// (simulated whorls never fork: bench-pipeline is unchanged).
   bool split_whorl = true;
+  /// The trunk column above the top collar may be no whorl but the lower part of the top
+  /// leaf, which has opened and rises steeply from there (4 of the 40 seg4maize real plants,
+  /// which label no whorl beside it): then at least half of its points and its highest one
+  /// lie within cluster_tolerance_m of that leaf, and it holds under this share of the
+  /// leaf's points. It is joined to that leaf. A whorl of its own rises free at its tip
+  /// (bench-pipeline's simulated whorls: unchanged on seeds 1000+). 0 turns this off.
+  double whorl_sliver_max_share = 0.15;
 };
 
 /// One segmented leaf.

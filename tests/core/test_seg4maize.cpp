@@ -271,5 +271,22 @@ TEST(Seg4MaizeRealPlants, AForkedWhorlCountsAsTwoLeaves) {
   }
 }
 
+TEST(Seg4MaizeRealPlants, AWhorlThatLinesTheTopLeafIsItsLowerPart) {
+  SKIP_WITHOUT_REAL_PLANTS();
+  // The four plants whose youngest leaf has opened and rises steeply from the top of the
+  // stem column, which keeps only a sliver of it: each exact, and one leaf over when that
+  // sliver counts as a whorl of its own.
+  for (const std::string name : {"plant_9", "plant_12", "plant_20", "plant_21"}) {
+    auto plant = loadSeg4MaizePlant(realDataDir() / name);
+    ASSERT_TRUE(plant) << plant.error().message;
+    const auto joined = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0).labels);
+    EXPECT_EQ(joined.predicted_leaves, joined.truth_leaves) << name;
+    SegmentationParams apart;
+    apart.whorl_sliver_max_share = 0;
+    const auto own = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, apart).labels);
+    EXPECT_EQ(own.predicted_leaves, own.truth_leaves + 1) << name;
+  }
+}
+
 }  // namespace
 }  // namespace phenoarm::core
