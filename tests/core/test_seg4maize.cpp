@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 
 #include <Eigen/Geometry>
 
@@ -255,20 +256,28 @@ TEST(Seg4MaizeRealPlants, TallPlantsAreSegmentedAtTheDesignHeight) {
   }
 }
 
+/// Each plant gets its exact leaf count at the defaults, and `off_by` leaves more than its
+/// truth with `rule_off` (the defaults with one rule switched off).
+void expectExactOnlyWithTheRule(std::initializer_list<const char*> names, const SegmentationParams& rule_off,
+                                int off_by) {
+  for (const char* name : names) {
+    auto plant = loadSeg4MaizePlant(realDataDir() / name);
+    ASSERT_TRUE(plant) << plant.error().message;
+    const auto with = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0).labels);
+    EXPECT_EQ(with.predicted_leaves, with.truth_leaves) << name;
+    const auto without =
+        scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, rule_off).labels);
+    EXPECT_EQ(without.predicted_leaves, without.truth_leaves + off_by) << name;
+  }
+}
+
 TEST(Seg4MaizeRealPlants, AForkedWhorlCountsAsTwoLeaves) {
   SKIP_WITHOUT_REAL_PLANTS();
   // The four plants whose whorl forks into the unfolding leaf and the next one's tip (a 0.25 m
   // seedling and three tall plants): each exact, and one leaf short with the whorl kept whole.
-  for (const std::string name : {"plant_7", "plant_23", "plant_25", "plant_27"}) {
-    auto plant = loadSeg4MaizePlant(realDataDir() / name);
-    ASSERT_TRUE(plant) << plant.error().message;
-    const auto split = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0).labels);
-    EXPECT_EQ(split.predicted_leaves, split.truth_leaves) << name;
-    SegmentationParams whole;
-    whole.split_whorl = false;
-    const auto kept = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, whole).labels);
-    EXPECT_EQ(kept.predicted_leaves, kept.truth_leaves - 1) << name;
-  }
+  SegmentationParams whole;
+  whole.split_whorl = false;
+  expectExactOnlyWithTheRule({"plant_7", "plant_23", "plant_25", "plant_27"}, whole, -1);
 }
 
 TEST(Seg4MaizeRealPlants, AWhorlThatLinesTheTopLeafIsItsLowerPart) {
@@ -276,16 +285,9 @@ TEST(Seg4MaizeRealPlants, AWhorlThatLinesTheTopLeafIsItsLowerPart) {
   // The four plants whose youngest leaf has opened and rises steeply from the top of the
   // stem column, which keeps only a sliver of it: each exact, and one leaf over when that
   // sliver counts as a whorl of its own.
-  for (const std::string name : {"plant_9", "plant_12", "plant_20", "plant_21"}) {
-    auto plant = loadSeg4MaizePlant(realDataDir() / name);
-    ASSERT_TRUE(plant) << plant.error().message;
-    const auto joined = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0).labels);
-    EXPECT_EQ(joined.predicted_leaves, joined.truth_leaves) << name;
-    SegmentationParams apart;
-    apart.whorl_sliver_max_share = 0;
-    const auto own = scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, apart).labels);
-    EXPECT_EQ(own.predicted_leaves, own.truth_leaves + 1) << name;
-  }
+  SegmentationParams apart;
+  apart.whorl_sliver_max_share = 0;
+  expectExactOnlyWithTheRule({"plant_9", "plant_12", "plant_20", "plant_21"}, apart, +1);
 }
 
 }  // namespace
