@@ -337,7 +337,7 @@ std::vector<SegmentedLeaf> splitWhorl(const std::vector<Eigen::Vector3f>& pts, S
 /// otherwise (a whorl standing free of the leaves, or one with as many points of its own).
 SegmentedLeaf* leafTheWhorlLinesLowerPart(const std::vector<Eigen::Vector3f>& pts, const SegmentedLeaf& whorl,
                                           const SegmentationParams& p, std::vector<SegmentedLeaf>& leaves) {
-  if (p.whorl_sliver_max_share <= 0 || leaves.empty()) return nullptr;
+  if (p.whorl_sliver_max_share <= 0 || leaves.empty() || whorl.points.empty()) return nullptr;
   std::vector<Eigen::Vector3f> leaf_pts;
   std::vector<std::size_t> owner;
   for (std::size_t k = 0; k < leaves.size(); ++k) {
