@@ -328,15 +328,15 @@ std::vector<SegmentedLeaf> splitWhorl(const std::vector<Eigen::Vector3f>& pts, S
   return leaves;
 }
 
-/// The leaf whose lower part the trunk column took, where the column's top (the whorl as
-/// traced) is only a sliver of that leaf: at least half its points lie within the cluster
-/// linkage of the leaf, its highest point among them, and it holds under
-/// whorl_sliver_max_share of the leaf's point count.
-/// This happens where the youngest leaf has already opened and rises steeply from the top
-/// of the column: it is the plant's top leaf and there is no whorl of its own. Null
-/// otherwise (a whorl standing free of the leaves, or one with as many points of its own).
-SegmentedLeaf* leafTheWhorlLinesLowerPart(const std::vector<Eigen::Vector3f>& pts, const SegmentedLeaf& whorl,
-                                          const SegmentationParams& p, std::vector<SegmentedLeaf>& leaves) {
+/// The leaf whose lower part the trunk column took, where the whorl (the column above the
+/// top collar, with the steep clusters leaning out of it) is only a sliver of that leaf: its
+/// highest point and at least half its points lie within the cluster linkage of the leaf,
+/// and it holds under whorl_sliver_max_share of the leaf's point count. This happens where
+/// the youngest leaf has already opened and rises steeply from the top of the column: then
+/// there is no whorl of its own. Null otherwise: a whorl of its own rises free of the
+/// leaves at its tip, or has more points.
+SegmentedLeaf* leafWhoseLowerPartIsTheWhorl(const std::vector<Eigen::Vector3f>& pts, const SegmentedLeaf& whorl,
+                                            const SegmentationParams& p, std::vector<SegmentedLeaf>& leaves) {
   if (p.whorl_sliver_max_share <= 0 || leaves.empty() || whorl.points.empty()) return nullptr;
   std::vector<Eigen::Vector3f> leaf_pts;
   std::vector<std::size_t> owner;
@@ -348,23 +348,24 @@ SegmentedLeaf* leafTheWhorlLinesLowerPart(const std::vector<Eigen::Vector3f>& pt
   }
   const auto reach = static_cast<float>(p.cluster_tolerance_m);
   const PointGrid grid(leaf_pts, reach);
+  const std::size_t none = leaves.size();
   const auto leafAgainst = [&](std::size_t i) {
     float d2 = 0;
     const int j = grid.nearest(pts[i], reach, d2);
-    return j < 0 ? leaves.size() : owner[static_cast<std::size_t>(j)];
+    return j < 0 ? none : owner[static_cast<std::size_t>(j)];
   };
-  std::vector<std::size_t> against(leaves.size() + 1, 0);
   std::size_t top = whorl.points.front();
   for (std::size_t i : whorl.points) {
-    ++against[leafAgainst(i)];
     if (pts[i].z() > pts[top].z()) top = i;
   }
-  const auto best = static_cast<std::size_t>(std::max_element(against.begin(), against.end() - 1) - against.begin());
-  const double n = static_cast<double>(whorl.points.size());
-  // A whorl of its own rises free of the leaves at its tip.
-  const bool lines_it = 2 * against[best] >= whorl.points.size() && leafAgainst(top) == best;
-  const bool sliver = n < p.whorl_sliver_max_share * static_cast<double>(leaves[best].points.size());
-  return lines_it && sliver ? &leaves[best] : nullptr;
+  const std::size_t leaf = leafAgainst(top);
+  if (leaf == none) return nullptr;
+  std::size_t against = 0;
+  for (std::size_t i : whorl.points) against += leafAgainst(i) == leaf;
+  const bool mostly_against = 2 * against >= whorl.points.size();
+  const bool sliver = static_cast<double>(whorl.points.size()) <
+                      p.whorl_sliver_max_share * static_cast<double>(leaves[leaf].points.size());
+  return mostly_against && sliver ? &leaves[leaf] : nullptr;
 }
 
 /// Robust: trunk trace, leaf clusters rooted by their skeletons, top collar, whorl.
@@ -510,7 +511,9 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   std::size_t whorl_seen = whorl.points.size();
   for (std::size_t i : mixed) whorl_seen += pts[i].z() > top_collar + kWhorlAboveCollarM && trunk.contains(pts[i], p.trunk.slice_m);
   if (whorl.points.size() < p.min_whorl_trusted_points || whorl_seen < p.min_leaf_points) return;
-  if (SegmentedLeaf* owner = leafTheWhorlLinesLowerPart(pts, whorl, p, out.leaves)) {
+  if (SegmentedLeaf* owner = leafWhoseLowerPartIsTheWhorl(pts, whorl, p, out.leaves)) {
+    // Its base and midrib stay as traced: the sliver lies above the base, beside the midrib's
+    // first part, so they describe the whole leaf.
     owner->points.insert(owner->points.end(), whorl.points.begin(), whorl.points.end());
     return;
   }

@@ -111,12 +111,13 @@ struct SegmentationParams {
   /// is a whorl leaf of its own beside the main branch, which keeps the smaller side branches
   /// (simulated whorls never fork: bench-pipeline is unchanged).
   bool split_whorl = true;
-  /// The trunk column above the top collar may be no whorl but the lower part of the top
-  /// leaf, which has opened and rises steeply from there (4 of the 40 seg4maize real plants,
-  /// which label no whorl beside it): then at least half of its points and its highest one
-  /// lie within cluster_tolerance_m of that leaf, and it holds under this share of the
-  /// leaf's points. It is joined to that leaf. A whorl of its own rises free at its tip
-  /// (bench-pipeline's simulated whorls: unchanged on seeds 1000+). 0 turns this off.
+  /// The whorl (the trunk column above the top collar, with the steep clusters leaning out of
+  /// it) may be no whorl but the lower part of the top leaf, which has opened and rises
+  /// steeply from there (4 of the 40 seg4maize real plants, which label no whorl beside it):
+  /// then its highest point and at least half of its points lie within cluster_tolerance_m
+  /// of that leaf, and it holds under this share of the leaf's points. It is joined to that
+  /// leaf. A whorl of its own rises free at its tip (bench-pipeline's simulated plants: the
+  /// same leaf counts on seeds 1000+; on 20000+ exact 92.2 -> 92.8 %). 0 turns this off.
   double whorl_sliver_max_share = 0.15;
 };
 

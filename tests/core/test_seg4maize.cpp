@@ -257,7 +257,8 @@ TEST(Seg4MaizeRealPlants, TallPlantsAreSegmentedAtTheDesignHeight) {
 }
 
 /// Each plant gets its exact leaf count at the defaults, and `off_by` leaves more than its
-/// truth with `rule_off` (the defaults with one rule switched off).
+/// truth with `rule_off` (the defaults with one rule switched off); the rule gives more of
+/// the points their own organ's label (so it joins or splits the right points).
 void expectExactOnlyWithTheRule(std::initializer_list<const char*> names, const SegmentationParams& rule_off,
                                 int off_by) {
   for (const char* name : names) {
@@ -268,6 +269,7 @@ void expectExactOnlyWithTheRule(std::initializer_list<const char*> names, const 
     const auto without =
         scoreOrganSegmentation(plant->truth_labels, segmentStemLeaves(plant->points, 0.0, rule_off).labels);
     EXPECT_EQ(without.predicted_leaves, without.truth_leaves + off_by) << name;
+    EXPECT_GT(with.organ_accuracy, without.organ_accuracy) << name;
   }
 }
 
