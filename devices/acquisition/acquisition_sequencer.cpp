@@ -3,8 +3,10 @@
 #include "devices/acquisition/watched_motion.h"
 
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -113,7 +115,23 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
                           "The view plan has unreachable views, so nothing was moved:\n" +
                               request.plan.problems() +
                               "Change the distance, elevation or azimuths, or the plant's place."));
-  const std::string created = request.created_utc.empty() ? core::utcNow(false) : request.created_utc;
+  const auto sessionId = [&](const std::string& at) {
+    std::string stamp = at;
+    for (char& c : stamp)
+      if (c == ':') c = '-';
+    return stamp + "_" + request.plant.id;
+  };
+  const auto taken = [&](const std::string& id) {
+    std::error_code e;
+    return fs::exists(out_root / id, e) || fs::exists(out_root / (id + ".partial"), e);
+  };
+  std::string created = request.created_utc.empty() ? core::utcNow(false) : request.created_utc;
+  // The id has the time in seconds and a folder is never overwritten: a plant scanned again
+  // within the same second (after a cancelled scan, say) takes the next second.
+  for (int wait = 0; request.created_utc.empty() && taken(sessionId(created)) && wait < 30; ++wait) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    created = core::utcNow(false);
+  }
   if (!isIsoUtc(created))
     return fail(
         makeError(ErrorCode::InvalidInput,
@@ -121,10 +139,7 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
 
   core::SessionManifest manifest;
   manifest.created = created;
-  std::string stamp = created;
-  for (char& c : stamp)
-    if (c == ':') c = '-';
-  manifest.id = stamp + "_" + request.plant.id;
+  manifest.id = sessionId(created);
   manifest.plant = request.plant;
   manifest.operator_name = request.operator_name;
   manifest.devices["arm"] = request.arm_info;
@@ -137,10 +152,9 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
   std::error_code ec;
   for (const fs::path& p : {final_dir, partial_dir})
     if (fs::exists(p, ec))
-      return fail(makeError(
-          ErrorCode::InvalidInput,
-          p.string() + " already exists; it is never overwritten. Wait a second "
-                       "(the id has the time in seconds), or choose another output folder."));
+      return fail(makeError(ErrorCode::InvalidInput,
+                            p.string() + " already exists; it is never overwritten. Give another "
+                                         "creation time, or choose another output folder."));
   if (auto s = camera.open(); !s)
     return fail(makeError(s.error().code, "The ToF camera did not open: " + s.error().message));
   fs::create_directories(partial_dir / "views", ec);

@@ -31,8 +31,9 @@ struct AcquisitionRequest {
   core::DeviceInfo arm_info{{"model", "RV-3SD"}, {"controller", "CR1D"}};
   /// Written to truth/ with the cameras' label images (simulated plants only).
   std::optional<core::PlantTruth> truth;
-  /// Creation time, ISO 8601 UTC ("2026-12-14T10:03:22Z"); empty: now. The session id is
-  /// made from it and the plant id.
+  /// Creation time, ISO 8601 UTC ("2026-12-14T10:03:22Z"); empty: now, or the first later
+  /// second whose session id is free (a rescan right after a cancelled scan). The session id
+  /// is made from it and the plant id.
   std::string created_utc;
 };
 

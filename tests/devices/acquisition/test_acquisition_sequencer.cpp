@@ -12,6 +12,7 @@
 #include "core/file_io.h"
 #include "core/pcd_io.h"
 #include "core/units.h"
+#include "core/utc_time.h"
 #include "devices/acquisition/simulated_station.h"
 #include "devices/arm/melfa_client.h"
 #include "devices/arm/melfa_sim_server.h"
@@ -400,6 +401,24 @@ TEST(AcquisitionSequencer, NewAcquisitionAfterAStoppedOneRuns) {
   ASSERT_TRUE(r.status.ok()) << r.status.error().message;
   EXPECT_TRUE(r.complete);
   EXPECT_EQ(r.views_recorded, 3);
+}
+
+TEST(AcquisitionSequencer, ARescanWithinTheSameSecondTakesTheNextFreeId) {
+  // A cancelled scan's folder holds this second's id; the operator scans the plant again at
+  // once, with the clock naming the session.
+  Station s;
+  s.request.created_utc.clear();
+  std::string now = core::utcNow(false);
+  for (char& c : now)
+    if (c == ':') c = '-';
+  const fs::path cancelled = s.out.path() / (now + "_P1.partial");
+  fs::create_directories(cancelled);
+  const AcquisitionResult r = s.run();
+  ASSERT_TRUE(r.status.ok()) << r.status.error().message;
+  EXPECT_TRUE(r.complete);
+  EXPECT_TRUE(fs::exists(r.folder / "session.json")) << r.folder;
+  EXPECT_NE(r.folder.filename().string().rfind(now, 0), 0u) << r.folder;
+  EXPECT_TRUE(fs::is_empty(cancelled)) << "the cancelled scan's folder is left as it was";
 }
 
 TEST(AcquisitionSequencer, StopRequestedBeforeTheAcquisitionDoesNotCancelIt) {
