@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -121,14 +122,17 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
       if (c == ':') c = '-';
     return stamp + "_" + request.plant.id;
   };
-  const auto taken = [&](const std::string& id) {
+  // The session's folder or its .partial, when one of them exists already.
+  const auto existingFolder = [&](const std::string& id) -> std::optional<fs::path> {
     std::error_code e;
-    return fs::exists(out_root / id, e) || fs::exists(out_root / (id + ".partial"), e);
+    for (const fs::path& p : {out_root / id, out_root / (id + ".partial")})
+      if (fs::exists(p, e)) return p;
+    return std::nullopt;
   };
   std::string created = request.created_utc.empty() ? core::utcNow(false) : request.created_utc;
   // The id has the time in seconds and a folder is never overwritten: a plant scanned again
   // within the same second (after a cancelled scan, say) takes the next second.
-  for (int wait = 0; request.created_utc.empty() && taken(sessionId(created)) && wait < 30; ++wait) {
+  for (int wait = 0; request.created_utc.empty() && existingFolder(sessionId(created)) && wait < 30; ++wait) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     created = core::utcNow(false);
   }
@@ -149,12 +153,11 @@ AcquisitionResult acquireSession(Arm& arm, TofCamera& camera, const AcquisitionR
 
   const fs::path final_dir = out_root / manifest.id;
   const fs::path partial_dir = out_root / (manifest.id + ".partial");
+  if (const auto existing = existingFolder(manifest.id))
+    return fail(makeError(ErrorCode::InvalidInput,
+                          existing->string() + " already exists; it is never overwritten. Give another "
+                                               "creation time, or choose another output folder."));
   std::error_code ec;
-  for (const fs::path& p : {final_dir, partial_dir})
-    if (fs::exists(p, ec))
-      return fail(makeError(ErrorCode::InvalidInput,
-                            p.string() + " already exists; it is never overwritten. Give another "
-                                         "creation time, or choose another output folder."));
   if (auto s = camera.open(); !s)
     return fail(makeError(s.error().code, "The ToF camera did not open: " + s.error().message));
   fs::create_directories(partial_dir / "views", ec);
