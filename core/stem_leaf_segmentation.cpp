@@ -303,6 +303,32 @@ void raiseCollarForDetachedLeaves(const std::vector<Candidate>& cands, const Ste
   }
 }
 
+/// Of the clusters too short to be a leaf elsewhere (`short_clusters`), those that start below
+/// every candidate's base become candidates: the stem is bare below the first leaf, so what
+/// sticks out there is that leaf, short and young (see min_bottom_leaf_reach_m). A cluster
+/// that reaches down to the soil is the stem's foot with soil clutter. The rest go to the
+/// column.
+void addFirstLeafBelowTheOthers(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis,
+                                const SegmentationParams& p, double soil_height_m,
+                                std::vector<Candidate>& short_clusters, std::vector<Candidate>& cands,
+                                Indices& column) {
+  // Without a leaf nothing tells where the bare stem ends.
+  double lowest_base = cands.empty() ? -1e9 : 1e9;
+  for (const Candidate& c : cands) lowest_base = std::min(lowest_base, c.base.z());
+  const double above_soil = soil_height_m + p.soil_margin_m + p.cluster_tolerance_m;
+  for (Candidate& c : short_clusters) {
+    float bottom = 1e9f;
+    for (std::size_t i : c.points) bottom = std::min(bottom, pts[i].z());
+    if (bottom < lowest_base && bottom > above_soil) {
+      traceCandidate(pts, axis, p, c);
+      rootCandidate(pts, axis, p, c);
+      cands.push_back(std::move(c));
+    } else {
+      column.insert(column.end(), c.points.begin(), c.points.end());
+    }
+  }
+}
+
 /// The whorl as one leaf, or as several where its geodesic skeleton from the top collar forks
 /// into side branches that grow min_branch_m beyond the fork and hold fragment_max_points
 /// points: the unfolding leaf and, beside its tip, the next one's (a grower counts both).
@@ -401,7 +427,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     }
   }
   mergeFragments(pts, trunk, p, clusters);
-  std::vector<Candidate> cands;
+  std::vector<Candidate> cands, short_attached;
   for (Indices& cl : clusters) {
     Candidate c;
     c.nearest = 1e9;
@@ -416,7 +442,14 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     const bool attached = c.nearest <= trunk.radius + p.max_attach_gap_m;
     if (c.points.size() < p.min_leaf_points || c.reach - trunk.radius < p.min_leaf_reach_m ||
         (!attached && c.points.size() < p.min_detached_leaf_points)) {
-      if (c.nearest <= trunk.radius + p.cluster_tolerance_m) column.insert(column.end(), c.points.begin(), c.points.end());
+      if (c.nearest > trunk.radius + p.cluster_tolerance_m) continue;
+      const bool maybe_first_leaf = p.min_bottom_leaf_reach_m > 0 && c.points.size() >= p.fragment_max_points &&
+                                    c.reach - trunk.radius >= p.min_bottom_leaf_reach_m;
+      if (maybe_first_leaf) {  // held until the leaves' bases tell where the bare stem ends
+        short_attached.push_back(std::move(c));
+      } else {
+        column.insert(column.end(), c.points.begin(), c.points.end());
+      }
       continue;
     }
     cands.push_back(std::move(c));
@@ -458,6 +491,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     axis = refit;
   }
   raiseCollarForDetachedLeaves(cands, *axis, trunk, p, top_collar);
+  addFirstLeafBelowTheOthers(pts, *axis, p, soil, short_attached, cands, column);
   out.stem = axis;
   if (top_collar < soil) {
     top_collar = trunk.z.back();
@@ -485,26 +519,45 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     }
     c.points.swap(keep);
   }
+  const auto addLeaf = [&](Candidate& c) {
+    SegmentedLeaf leaf;
+    leaf.points = std::move(c.points);
+    leaf.base_base = c.base;
+    leaf.midrib_base = std::move(c.midrib.polyline_base);
+    out.leaves.push_back(std::move(leaf));
+  };
+  std::vector<Candidate*> unfolded_above_collar;
   for (Candidate& c : cands) {
     if (c.points.empty()) continue;
     // A steep cluster from at or above the top collar is the whorl leaning out of the trunk;
     // below it, a steeply rising collared leaf. No collared leaf grows above the top collar:
     // anything attached higher is the whorl.
     const bool above = c.base.z() > top_collar + kAboveCollarM && c.nearest <= trunk.radius + p.max_attach_gap_m;
+    const bool whorl_like = (c.steep && c.base.z() >= top_collar - kCollarToleranceM) || above;
     // ... unless it already bends away from the stem as a blade of its own: unfolded (a
     // young blade still rises to its tip; smaller pieces are fragments, not leaves).
     const double unfolded_reach = std::max(p.min_unfolded_reach_m, p.min_unfolded_reach_radii * axis->radius_m);
     const bool unfolded = c.points.size() >= p.fragment_max_points && c.chord_elevation > 0 &&
                           c.chord_elevation <= p.unfolded_max_elevation_rad && c.reach - trunk.radius >= unfolded_reach;
-    if (((c.steep && c.base.z() >= top_collar - kCollarToleranceM) || above) && !unfolded) {
+    if (whorl_like && !unfolded) {
       whorl.points.insert(whorl.points.end(), c.points.begin(), c.points.end());
-      continue;
+    } else if (whorl_like) {
+      unfolded_above_collar.push_back(&c);
+    } else {
+      addLeaf(c);
     }
-    SegmentedLeaf leaf;
-    leaf.points = std::move(c.points);
-    leaf.base_base = c.base;
-    leaf.midrib_base = std::move(c.midrib.polyline_base);
-    out.leaves.push_back(std::move(leaf));
+  }
+  // An unfolded leaf leaves the whorl below the whorl's top, where the inner leaves rise on;
+  // a blade leaving at its very top is the whorl's own tip bending away.
+  float whorl_top = -1e9f;
+  for (std::size_t i : whorl.points) whorl_top = std::max(whorl_top, pts[i].z());
+  const double tip_from = top_collar + p.unfolded_max_base_share * (whorl_top - top_collar);
+  for (Candidate* c : unfolded_above_collar) {
+    if (p.unfolded_max_base_share < 1 && !whorl.points.empty() && c->base.z() > tip_from) {
+      whorl.points.insert(whorl.points.end(), c->points.begin(), c->points.end());
+    } else {
+      addLeaf(*c);
+    }
   }
   // A young plant's whorl is a tube a few millimetres across, seen mostly through mixed
   // pixels: they count towards finding it (not towards its shape).

@@ -23,12 +23,14 @@ enum class SegmentationMethod {
   /// leaf); Euclidean cluster extraction splits the rest into leaves.
   Thesis,
   /// The stem and whorl traced as one column (stem_trunk.h) from a RANSAC axis; leaves are
-  /// the Euclidean clusters around it, each rooted at the stem by its skeleton extended to
-  /// the stem surface. The top collar is the highest base of a leaf that leaves the stem
-  /// sideways; the column above it, and steep or short clusters leaning out of it, are the
-  /// whorl; longer flat clusters above it are unfolded leaves of their own, a whorl that
-  /// forks is a leaf per branch (split_whorl), and a whorl that is only a sliver lining the
-  /// top leaf is that leaf's lower part (whorl_sliver_max_share).
+  /// the Euclidean clusters around it (below the other leaves, shorter ones too:
+  /// min_bottom_leaf_reach_m), each rooted at the stem by its skeleton extended to the stem
+  /// surface. The top collar is the highest base of a leaf that leaves the stem sideways; the
+  /// column above it, and steep or short clusters leaning out of it, are the whorl; longer
+  /// flat clusters above it are unfolded leaves of their own unless they leave at the whorl's
+  /// top (unfolded_max_base_share), a whorl that forks is a leaf per branch (split_whorl), and
+  /// a whorl that is only a sliver lining the top leaf is that leaf's lower part
+  /// (whorl_sliver_max_share).
   Robust,
 };
 
@@ -76,6 +78,14 @@ struct SegmentationParams {
   /// A cluster is a leaf only when it reaches this far beyond the trunk (else it is the
   /// trunk's ragged edge or noise).
   double min_leaf_reach_m = 0.015;
+  /// ... except below every other leaf's base, where the stem is bare: there a cluster of at
+  /// least fragment_max_points points that reaches this far beyond the trunk is the first
+  /// leaf, short and young (3 of the 40 seg4maize real plants: 12-15 mm beyond the trunk,
+  /// 100-200 points, 27-46 mm above the soil; the trunk's ragged edge there holds at most 26
+  /// points within 4 mm), unless it reaches down to within cluster_tolerance_m of the soil
+  /// cut (soil_margin_m): that is the stem's foot with soil clutter (5 of 640 simulated
+  /// plants). 0 turns this off.
+  double min_bottom_leaf_reach_m = 0.008;
   /// A cluster whose base-to-tip chord rises this steeply, from at or above the top collar,
   /// is the whorl leaf leaning out of the trunk, not a collared leaf.
   double whorl_min_elevation_rad = 1.12;
@@ -105,6 +115,12 @@ struct SegmentationParams {
   double min_unfolded_reach_m = 0.02;
   double min_unfolded_reach_radii = 4;
   double unfolded_max_elevation_rad = 0.96;
+  /// ... and that leaves the whorl no higher than this share of the whorl's height above the
+  /// top collar: the inner leaves rise on beside an unfolded leaf, so a blade leaving at the
+  /// whorl's very top is the whorl's own tip bending away (one of the 40 seg4maize real
+  /// plants, at 91 %; the unfolded leaves of the others leave at 53-72 %). 1 or more turns this
+  /// off.
+  double unfolded_max_base_share = 0.8;
   /// The whorl holds the unfolding leaf and, inside it, the next one, whose tip can show
   /// beside it (the seg4maize real plants label both). Where the whorl's skeleton forks into
   /// side branches of at least `branches.min_branch_m` and fragment_max_points points, each

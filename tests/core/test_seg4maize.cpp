@@ -292,5 +292,23 @@ TEST(Seg4MaizeRealPlants, AWhorlThatLinesTheTopLeafIsItsLowerPart) {
   expectExactOnlyWithTheRule({"plant_9", "plant_12", "plant_20", "plant_21"}, apart, +1);
 }
 
+TEST(Seg4MaizeRealPlants, AShortFirstLeafBelowTheOthersIsALeaf) {
+  SKIP_WITHOUT_REAL_PLANTS();
+  // The three seedlings (0.18-0.29 m) whose first leaf is short and rises close to the stem,
+  // 12-15 mm beyond the trunk: each exact, and one leaf short when that leaf is stem.
+  SegmentationParams as_stem;
+  as_stem.min_bottom_leaf_reach_m = 0;
+  expectExactOnlyWithTheRule({"plant_8", "plant_24", "plant_26"}, as_stem, -1);
+}
+
+TEST(Seg4MaizeRealPlants, ABladeLeavingTheWhorlsTopIsTheWhorlsTip) {
+  SKIP_WITHOUT_REAL_PLANTS();
+  // The seedling whose youngest leaf rises in the stem column and bends out at the column's
+  // top: exact, and one leaf over when its bent-out tip counts as an unfolded leaf.
+  SegmentationParams tip_apart;
+  tip_apart.unfolded_max_base_share = 1;
+  expectExactOnlyWithTheRule({"plant_8"}, tip_apart, +1);
+}
+
 }  // namespace
 }  // namespace phenoarm::core

@@ -166,6 +166,47 @@ TEST(StemLeafSegmentation, AForkedWhorlIsTheUnfoldingLeafAndTheNextOne) {
   EXPECT_EQ(segmentStemLeaves(analyticSeedling(1.5), kSoil, analyticParams()).leaves.size(), 3u);
 }
 
+TEST(StemLeafSegmentation, AShortFirstLeafBelowTheOthersIsALeaf) {
+  // The seedling plus a first leaf 15 mm below the lower collar, on the side away from the
+  // others: 24 mm long, rising at 0.7 rad and flattening to 0.5, so it reaches about 11 mm
+  // beyond the trunk (radius plus margin): short of the 15 mm that make a leaf elsewhere.
+  const auto first_leaf = [](double base_z, double elevation0, double elevation1, double length = 0.024) {
+    return fx::ribbonLeaf(Eigen::Vector3d(0.8, -kStemRadius, base_z), -0.5 * kPiTest, elevation0, elevation1, length,
+                          0.012, 0.0015, 0.001);
+  };
+  const auto withLeaf = [](std::vector<Eigen::Vector3f> leaf) {
+    auto pts = analyticSeedling(1.5);
+    fx::append(pts, leaf);
+    return pts;
+  };
+  const auto pts = withLeaf(first_leaf(kLowerCollar - 0.015, 0.7, 0.5));
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, analyticParams());
+  ASSERT_EQ(seg.leaves.size(), 4u) << "the first leaf, two collared leaves and the whorl";
+  EXPECT_NEAR(seg.leaves[0].base_base.z(), kLowerCollar - 0.015, 0.006);
+  EXPECT_NEAR(*seg.stem_top_z, kTopCollar, 0.006) << "the short leaf does not move the top collar";
+  // Its points out of the stem's reach are that leaf's, and are stem without the rule.
+  SegmentationParams off = analyticParams();
+  off.min_bottom_leaf_reach_m = 0;
+  const StemLeafSegmentation without = segmentStemLeaves(pts, kSoil, off);
+  EXPECT_EQ(without.leaves.size(), 3u);
+  std::size_t out = 0, as_leaf = 0, as_stem_without = 0;
+  for (std::size_t i = analyticSeedling(1.5).size(); i < pts.size(); ++i) {
+    if (std::hypot(pts[i].x() - 0.8, pts[i].y()) < 0.015) continue;
+    ++out;
+    as_leaf += seg.labels[i] == leafLabel(1);
+    as_stem_without += without.labels[i] == kLabelStem;
+  }
+  ASSERT_GT(out, 40u);
+  EXPECT_GE(as_leaf, out - out / 20);
+  EXPECT_GE(as_stem_without, out - out / 20);
+  // Between the collars the same short blade is not told from a sheath's ragged edge, and
+  // from the soil up it is the stem's foot with soil clutter (as on the simulated plants).
+  EXPECT_EQ(segmentStemLeaves(withLeaf(first_leaf(0.5 * (kLowerCollar + kTopCollar), 0.7, 0.5, 0.02)), kSoil,
+                              analyticParams()).leaves.size(), 3u);
+  EXPECT_EQ(segmentStemLeaves(withLeaf(first_leaf(kSoil, 0.7, 0.5)), kSoil, analyticParams()).leaves.size(),
+            3u);
+}
+
 TEST(StemLeafSegmentation, APlantTallerThanTheDesignHeightIsSegmentedAtThatHeight) {
   // The seedling grown four times (stem 20 mm across, 1 m tall), its samples 12 mm apart as
   // a scanner sees a large plant: farther apart than the 8 mm cluster linkage.
