@@ -249,8 +249,8 @@ void mergeFragments(const std::vector<Eigen::Vector3f>& pts, const StemTrunk& tr
   }
 }
 
-/// Traces the candidate's midrib once (rooted against the first axis); rootCandidate then
-/// completes it against each axis.
+/// Traces the candidate's midrib once (rooted against the first axis, or the final one for a
+/// first leaf found after the passes); rootCandidate then completes it against each axis.
 void traceCandidate(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis, const SegmentationParams& p,
                     Candidate& c) {
   std::vector<Eigen::Vector3f> lp;
@@ -303,23 +303,35 @@ void raiseCollarForDetachedLeaves(const std::vector<Candidate>& cands, const Ste
   }
 }
 
-/// Of the clusters too short to be a leaf elsewhere (`short_clusters`), those that start below
-/// every candidate's base become candidates: the stem is bare below the first leaf, so what
-/// sticks out there is that leaf, short and young (see min_bottom_leaf_reach_m). A cluster
-/// that reaches down to the soil is the stem's foot with soil clutter. The rest go to the
-/// column.
-void addFirstLeafBelowTheOthers(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis,
-                                const SegmentationParams& p, double soil_height_m,
-                                std::vector<Candidate>& short_clusters, std::vector<Candidate>& cands,
-                                Indices& column) {
-  // Without a leaf nothing tells where the bare stem ends.
-  double lowest_base = cands.empty() ? -1e9 : 1e9;
+/// A cluster that falls short of a leaf's reach only (it is attached and big enough
+/// otherwise), with fragment_max_points points that reach min_bottom_leaf_reach_m beyond the
+/// trunk, and that stays clear of the soil (what reaches down to within cluster_tolerance_m of
+/// the soil cut is the stem's foot with soil clutter): it may be the first leaf.
+bool maybeFirstLeaf(const std::vector<Eigen::Vector3f>& pts, const Candidate& c, bool attached, double trunk_radius,
+                    double soil_height_m, const SegmentationParams& p) {
+  if (p.min_bottom_leaf_reach_m <= 0 || !attached || c.points.size() < std::max(p.fragment_max_points, p.min_leaf_points) ||
+      c.reach - trunk_radius < p.min_bottom_leaf_reach_m) {
+    return false;
+  }
+  float bottom = 1e9f;
+  for (std::size_t i : c.points) bottom = std::min(bottom, pts[i].z());
+  return bottom > soil_height_m + p.soil_margin_m + p.cluster_tolerance_m;
+}
+
+/// Of the clusters held back as too short to be a leaf (`short_clusters`: see
+/// min_bottom_leaf_reach_m), those whose lowest point lies below the base of every candidate
+/// (leaf, whorl piece or detached blade) become candidates: the stem is bare below the first
+/// leaf, so what sticks out there is that leaf, short and young. They come after the top
+/// collar is set and never set it. The others go back to the column.
+void promoteFirstLeaves(const std::vector<Eigen::Vector3f>& pts, const StemAxis& axis, const SegmentationParams& p,
+                        std::vector<Candidate> short_clusters, std::vector<Candidate>& cands, Indices& column) {
+  double lowest_base = 1e9;
   for (const Candidate& c : cands) lowest_base = std::min(lowest_base, c.base.z());
-  const double above_soil = soil_height_m + p.soil_margin_m + p.cluster_tolerance_m;
   for (Candidate& c : short_clusters) {
     float bottom = 1e9f;
     for (std::size_t i : c.points) bottom = std::min(bottom, pts[i].z());
-    if (bottom < lowest_base && bottom > above_soil) {
+    // Without a leaf nothing tells where the bare stem ends.
+    if (!cands.empty() && bottom < lowest_base) {
       traceCandidate(pts, axis, p, c);
       rootCandidate(pts, axis, p, c);
       cands.push_back(std::move(c));
@@ -443,9 +455,8 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     if (c.points.size() < p.min_leaf_points || c.reach - trunk.radius < p.min_leaf_reach_m ||
         (!attached && c.points.size() < p.min_detached_leaf_points)) {
       if (c.nearest > trunk.radius + p.cluster_tolerance_m) continue;
-      const bool maybe_first_leaf = p.min_bottom_leaf_reach_m > 0 && c.points.size() >= p.fragment_max_points &&
-                                    c.reach - trunk.radius >= p.min_bottom_leaf_reach_m;
-      if (maybe_first_leaf) {  // held until the leaves' bases tell where the bare stem ends
+      if (maybeFirstLeaf(pts, c, attached, trunk.radius, soil, p)) {
+        // Held out of the stem's fit until the leaves' bases tell where the bare stem ends.
         short_attached.push_back(std::move(c));
       } else {
         column.insert(column.end(), c.points.begin(), c.points.end());
@@ -491,7 +502,8 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     axis = refit;
   }
   raiseCollarForDetachedLeaves(cands, *axis, trunk, p, top_collar);
-  addFirstLeafBelowTheOthers(pts, *axis, p, soil, short_attached, cands, column);
+  // After the top collar is set: a short first leaf never sets it.
+  promoteFirstLeaves(pts, *axis, p, std::move(short_attached), cands, column);
   out.stem = axis;
   if (top_collar < soil) {
     top_collar = trunk.z.back();
@@ -526,7 +538,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     leaf.midrib_base = std::move(c.midrib.polyline_base);
     out.leaves.push_back(std::move(leaf));
   };
-  std::vector<Candidate*> unfolded_above_collar;
+  std::vector<Candidate*> unfolded_above_collar;  // into cands, which no longer changes
   for (Candidate& c : cands) {
     if (c.points.empty()) continue;
     // A steep cluster from at or above the top collar is the whorl leaning out of the trunk;
@@ -547,23 +559,27 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
       addLeaf(c);
     }
   }
+  // A young plant's whorl is a tube a few millimetres across, seen mostly through mixed
+  // pixels: they count towards finding it (not towards its shape).
+  std::size_t mixed_seen = 0;
+  for (std::size_t i : mixed) mixed_seen += pts[i].z() > top_collar + kWhorlAboveCollarM && trunk.contains(pts[i], p.trunk.slice_m);
+  const auto whorlFound = [&] {
+    return whorl.points.size() >= p.min_whorl_trusted_points && whorl.points.size() + mixed_seen >= p.min_leaf_points;
+  };
   // An unfolded leaf leaves the whorl below the whorl's top, where the inner leaves rise on;
   // a blade leaving at its very top is the whorl's own tip bending away.
   float whorl_top = -1e9f;
   for (std::size_t i : whorl.points) whorl_top = std::max(whorl_top, pts[i].z());
+  const bool tip_rule = p.unfolded_max_base_share < 1 && whorlFound() && whorl_top > top_collar;
   const double tip_from = top_collar + p.unfolded_max_base_share * (whorl_top - top_collar);
   for (Candidate* c : unfolded_above_collar) {
-    if (p.unfolded_max_base_share < 1 && !whorl.points.empty() && c->base.z() > tip_from) {
+    if (tip_rule && c->base.z() > tip_from) {
       whorl.points.insert(whorl.points.end(), c->points.begin(), c->points.end());
     } else {
       addLeaf(*c);
     }
   }
-  // A young plant's whorl is a tube a few millimetres across, seen mostly through mixed
-  // pixels: they count towards finding it (not towards its shape).
-  std::size_t whorl_seen = whorl.points.size();
-  for (std::size_t i : mixed) whorl_seen += pts[i].z() > top_collar + kWhorlAboveCollarM && trunk.contains(pts[i], p.trunk.slice_m);
-  if (whorl.points.size() < p.min_whorl_trusted_points || whorl_seen < p.min_leaf_points) return;
+  if (!whorlFound()) return;
   if (SegmentedLeaf* owner = leafWhoseLowerPartIsTheWhorl(pts, whorl, p, out.leaves)) {
     // Its base and midrib stay as traced: the sliver lies above the base, beside the midrib's
     // first part, so they describe the whole leaf.

@@ -78,13 +78,14 @@ struct SegmentationParams {
   /// A cluster is a leaf only when it reaches this far beyond the trunk (else it is the
   /// trunk's ragged edge or noise).
   double min_leaf_reach_m = 0.015;
-  /// ... except below every other leaf's base, where the stem is bare: there a cluster of at
-  /// least fragment_max_points points that reaches this far beyond the trunk is the first
-  /// leaf, short and young (3 of the 40 seg4maize real plants: 12-15 mm beyond the trunk,
-  /// 100-200 points, 27-46 mm above the soil; the trunk's ragged edge there holds at most 26
-  /// points within 4 mm), unless it reaches down to within cluster_tolerance_m of the soil
-  /// cut (soil_margin_m): that is the stem's foot with soil clutter (5 of 640 simulated
-  /// plants). 0 turns this off.
+  /// ... except below the stem's other leaves, where it is bare: there a cluster touching the
+  /// trunk (within cluster_tolerance_m) with at least fragment_max_points points that reaches
+  /// this far beyond it, and whose lowest point lies below the base of every other cluster
+  /// taken as an organ, is the first leaf, short and young (3 of the 40 seg4maize real plants:
+  /// 12-15 mm beyond the trunk, 100-200 points, 27-46 mm above the soil; the trunk's ragged
+  /// edge there holds at most 26 points within 4 mm). It never sets the top collar. What
+  /// reaches down to within cluster_tolerance_m of the soil cut (soil_margin_m) is the stem's
+  /// foot with soil clutter (5 of 640 simulated plants). 0 turns this off.
   double min_bottom_leaf_reach_m = 0.008;
   /// A cluster whose base-to-tip chord rises this steeply, from at or above the top collar,
   /// is the whorl leaf leaning out of the trunk, not a collared leaf.

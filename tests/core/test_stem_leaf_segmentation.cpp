@@ -128,6 +128,31 @@ TEST(StemLeafSegmentation, RobustCountsALeafUnfoldedAboveTheTopCollar) {
   EXPECT_EQ(segmentStemLeaves(pts, kSoil, lumped).leaves.size(), 3u);
 }
 
+TEST(StemLeafSegmentation, ABladeLeavingTheWhorlsTopIsTheWhorlsTip) {
+  // The seedling plus a short flat blade like the unfolded leaf above, but leaving the stem
+  // column at 90 % of the whorl's height above the top collar (the whorl rises about 120 mm):
+  // the whorl's own tip bending away, not a leaf that unfolded below it (there the inner
+  // leaves rise on beside it, as in the test above at a third of the height).
+  auto pts = analyticSeedling(1.5);
+  const std::size_t seedling_points = pts.size();
+  fx::append(pts, fx::ribbonLeaf(Eigen::Vector3d(0.8, -kStemRadius, kTopCollar + 0.9 * 0.12), -0.5 * kPiTest, 0.5,
+                                 0.2, 0.02, 0.012, 0.002, 0.001));
+  const StemLeafSegmentation seg = segmentStemLeaves(pts, kSoil, analyticParams());
+  ASSERT_EQ(seg.leaves.size(), 3u) << "two collared leaves and the whorl, the blade part of it";
+  ASSERT_TRUE(seg.leaves[2].whorl);
+  std::size_t blade_in_whorl = 0;
+  for (std::size_t i = seedling_points; i < pts.size(); ++i) blade_in_whorl += seg.labels[i] == leafLabel(3);
+  EXPECT_GE(blade_in_whorl, 9 * (pts.size() - seedling_points) / 10);
+  EXPECT_NEAR(*seg.stem_top_z, kTopCollar, 0.006);
+  // Without the rule it is a leaf that unfolded out of the whorl.
+  SegmentationParams apart = analyticParams();
+  apart.unfolded_max_base_share = 1;
+  const StemLeafSegmentation without = segmentStemLeaves(pts, kSoil, apart);
+  ASSERT_EQ(without.leaves.size(), 4u);
+  EXPECT_FALSE(without.leaves[2].whorl);
+  EXPECT_GT(without.leaves[2].base_base.z(), kTopCollar + 0.08);
+}
+
 TEST(StemLeafSegmentation, AForkedWhorlIsTheUnfoldingLeafAndTheNextOne) {
   // The seedling's upright whorl, and beside it the next leaf's tip: from the same base it
   // leans the other way and parts from the whorl within its first 20 mm.
