@@ -32,6 +32,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/freed_memory_reuse.h"
 #include "core/pcd_io.h"
 #include "bench/simulated_plant.h"
 #include "core/pipeline.h"
@@ -250,6 +251,7 @@ void compareWithOpen3d(const std::vector<core::LoadedSession>& sessions,
 }  // namespace
 
 int main(int argc, char** argv) {
+  phenoarm::core::keepFreedMemoryForReuse();  // as phenoarm and phenoarm-cli do
   const Options opt = parseOptions(argc, argv);
   const fs::path dir =
       fs::temp_directory_path() / ("phenoarm_bench_pipeline_" + std::to_string(::getpid()));

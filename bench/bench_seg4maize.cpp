@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "core/freed_memory_reuse.h"
 #include "core/organ_segmentation_score.h"
 #include "core/pipeline.h"
 #include "core/point_grid.h"
@@ -226,6 +227,7 @@ void runTof(const std::vector<fs::path>& folders,
 }  // namespace
 
 int main(int argc, char** argv) {
+  phenoarm::core::keepFreedMemoryForReuse();  // as phenoarm and phenoarm-cli do
   fs::path data = fs::path(PHENOARM_SHARED_DIR) / "data" / "seg4maize";
   double spacing_tolerance = 0;
   bool verbose = false;

@@ -13,6 +13,7 @@
 #include <QStringList>
 #include <QTimer>
 
+#include "core/freed_memory_reuse.h"
 #include "ui/connection_panel.h"
 #include "ui/main_window.h"
 #include "ui/plant_queue_file.h"
@@ -52,6 +53,7 @@ void keepPlantQueue(phenoarm::ui::MainWindow& window) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  phenoarm::core::keepFreedMemoryForReuse();
   phenoarm::ui::VtkView::setDefaultSurfaceFormat();
   if (!displayAvailable()) {
     std::fprintf(
