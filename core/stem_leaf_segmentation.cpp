@@ -172,6 +172,7 @@ struct Candidate {
   double chord_elevation = 0;  ///< of the base-to-tip chord
   double nearest = 0;          ///< smallest horizontal distance from the trace
   double reach = 0;            ///< largest horizontal distance from the trace
+  double bottom = 0;           ///< height of the lowest point
   bool steep = false;
   bool whorl = false;
 };
@@ -303,19 +304,14 @@ void raiseCollarForDetachedLeaves(const std::vector<Candidate>& cands, const Ste
   }
 }
 
-/// A cluster that falls short of a leaf's reach only (it is attached and big enough
+/// A cluster touching the trunk that falls short of a leaf's reach only (it is big enough
 /// otherwise), with fragment_max_points points that reach min_bottom_leaf_reach_m beyond the
 /// trunk, and that stays clear of the soil (what reaches down to within cluster_tolerance_m of
 /// the soil cut is the stem's foot with soil clutter): it may be the first leaf.
-bool maybeFirstLeaf(const std::vector<Eigen::Vector3f>& pts, const Candidate& c, bool attached, double trunk_radius,
-                    double soil_height_m, const SegmentationParams& p) {
-  if (p.min_bottom_leaf_reach_m <= 0 || !attached || c.points.size() < std::max(p.fragment_max_points, p.min_leaf_points) ||
-      c.reach - trunk_radius < p.min_bottom_leaf_reach_m) {
-    return false;
-  }
-  float bottom = 1e9f;
-  for (std::size_t i : c.points) bottom = std::min(bottom, pts[i].z());
-  return bottom > soil_height_m + p.soil_margin_m + p.cluster_tolerance_m;
+bool maybeFirstLeaf(const Candidate& c, double trunk_radius, double soil_height_m, const SegmentationParams& p) {
+  return p.min_bottom_leaf_reach_m > 0 && c.points.size() >= std::max(p.fragment_max_points, p.min_leaf_points) &&
+         c.reach - trunk_radius >= p.min_bottom_leaf_reach_m &&
+         c.bottom > soil_height_m + p.soil_margin_m + p.cluster_tolerance_m;
 }
 
 /// Of the clusters held back as too short to be a leaf (`short_clusters`: see
@@ -328,10 +324,8 @@ void promoteFirstLeaves(const std::vector<Eigen::Vector3f>& pts, const StemAxis&
   double lowest_base = 1e9;
   for (const Candidate& c : cands) lowest_base = std::min(lowest_base, c.base.z());
   for (Candidate& c : short_clusters) {
-    float bottom = 1e9f;
-    for (std::size_t i : c.points) bottom = std::min(bottom, pts[i].z());
     // Without a leaf nothing tells where the bare stem ends.
-    if (!cands.empty() && bottom < lowest_base) {
+    if (!cands.empty() && c.bottom < lowest_base) {
       traceCandidate(pts, axis, p, c);
       rootCandidate(pts, axis, p, c);
       cands.push_back(std::move(c));
@@ -443,10 +437,12 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
   for (Indices& cl : clusters) {
     Candidate c;
     c.nearest = 1e9;
+    c.bottom = 1e9;
     for (std::size_t i : cl) {
       const double d = trunk.distance(pts[i]);
       c.reach = std::max(c.reach, d);
       c.nearest = std::min(c.nearest, d);
+      c.bottom = std::min(c.bottom, static_cast<double>(pts[i].z()));
     }
     c.points = std::move(cl);
     // Too small or too short to be a blade: the trunk's ragged edge, or noise; a small piece
@@ -455,7 +451,7 @@ void segmentRobust(const std::vector<Eigen::Vector3f>& pts, const Indices& trust
     if (c.points.size() < p.min_leaf_points || c.reach - trunk.radius < p.min_leaf_reach_m ||
         (!attached && c.points.size() < p.min_detached_leaf_points)) {
       if (c.nearest > trunk.radius + p.cluster_tolerance_m) continue;
-      if (maybeFirstLeaf(pts, c, attached, trunk.radius, soil, p)) {
+      if (maybeFirstLeaf(c, trunk.radius, soil, p)) {
         // Held out of the stem's fit until the leaves' bases tell where the bare stem ends.
         short_attached.push_back(std::move(c));
       } else {
